@@ -1,0 +1,207 @@
+/// caisson-sim: runs one scene.
+///
+///   caisson-sim SCENE.prm [--set Section/Sub/Key=value]... [--output DIR]
+///               [--print-parameters] [--benchmark [STEPS]] [--threads N]
+///
+/// Exit codes: 0 done, 1 internal error, 2 bad input (nothing was run), 3 the run went unstable
+/// (the message names the cause; the outputs up to the last good state are kept).
+
+#include <deal.II/base/exceptions.h>
+#include <deal.II/base/parameter_handler.h>
+
+#include <omp.h>
+
+#include <filesystem>
+#include <iostream>
+#include <sstream>
+
+#include "apps/prm_binding.h"
+#include "apps/run.h"
+#include "apps/scene.h"
+#include "common/error.h"
+
+namespace {
+
+using namespace caisson;
+using namespace caisson::app;
+
+const char* usage = "usage: caisson-sim SCENE.prm [--set Section/Sub/Key=value]... [--output DIR]\n"
+                    "                   [--print-parameters] [--benchmark [STEPS]] [--threads N]\n";
+
+struct Arguments {
+  std::string scene_file;
+  std::vector<std::pair<std::string, std::string>> sets; // path, value
+  std::string output_dir;
+  bool print_parameters = false;
+  bool benchmark = false;
+  int benchmark_steps = 200;
+  int threads = 0;
+};
+
+Arguments parse_arguments(int argc, char** argv) {
+  Arguments a;
+  for (int i = 1; i < argc; ++i) {
+    const std::string arg = argv[i];
+    const auto need_value = [&](const std::string& what) {
+      if (i + 1 >= argc)
+        throw InputError("Option " + arg + " needs " + what + ".\n" + usage);
+      return std::string(argv[++i]);
+    };
+    if (arg == "--set") {
+      const std::string s = need_value("Section/Key=value");
+      const auto eq = s.find('=');
+      if (eq == std::string::npos || eq == 0)
+        throw InputError("Option --set expects Section/Sub/Key=value, got '" + s + "'.");
+      a.sets.emplace_back(s.substr(0, eq), s.substr(eq + 1));
+    } else if (arg.rfind("--set=", 0) == 0) {
+      const std::string s = arg.substr(6);
+      const auto eq = s.find('=');
+      if (eq == std::string::npos || eq == 0)
+        throw InputError("Option --set expects Section/Sub/Key=value, got '" + s + "'.");
+      a.sets.emplace_back(s.substr(0, eq), s.substr(eq + 1));
+    } else if (arg == "--output" || arg == "-o") {
+      a.output_dir = need_value("a directory");
+    } else if (arg == "--print-parameters") {
+      a.print_parameters = true;
+    } else if (arg == "--benchmark") {
+      a.benchmark = true;
+      if (i + 1 < argc && argv[i + 1][0] != '-')
+        a.benchmark_steps = parse_integer("--benchmark", argv[++i], Range::closed(1, 1e9));
+    } else if (arg == "--threads") {
+      a.threads = parse_integer("--threads", need_value("a number"), Range::closed(1, 1024));
+    } else if (arg == "--help" || arg == "-h") {
+      std::cout << usage << "scene types:";
+      for (const auto& t : scene_types())
+        std::cout << " " << t;
+      std::cout << "\n";
+      std::exit(0);
+    } else if (!arg.empty() && arg[0] == '-') {
+      throw InputError("Unknown option '" + arg + "'.\n" + usage);
+    } else if (a.scene_file.empty()) {
+      a.scene_file = arg;
+    } else {
+      throw InputError("Only one scene file may be given ('" + a.scene_file + "' and '" + arg +
+                       "').\n" + usage);
+    }
+  }
+  if (a.scene_file.empty())
+    throw InputError(std::string("No scene file given.\n") + usage);
+  return a;
+}
+
+std::vector<std::string> split_path(const std::string& path) {
+  std::vector<std::string> parts;
+  std::stringstream ss(path);
+  std::string p;
+  while (std::getline(ss, p, '/'))
+    parts.push_back(p);
+  return parts;
+}
+
+/// The scene type: from --set Scene/type, else from the file.
+std::string find_scene_type(const Arguments& a, const std::vector<PrmEntry>& entries) {
+  for (const auto& [path, value] : a.sets)
+    if (path == "Scene/type")
+      return value;
+  for (const auto& e : entries)
+    if (e.path == "Scene/type")
+      return e.value;
+  std::string list;
+  for (const auto& t : scene_types())
+    list += (list.empty() ? "" : ", ") + t;
+  throw InputError("Parameter 'Scene/type' is missing in '" + a.scene_file + "'; one of: " + list +
+                   ".");
+}
+
+/// Declares Scene/type and the scene's own parameters.
+void visit_all(ParameterVisitor& v, Scene& scene, std::string& type) {
+  {
+    Section s(v, "Scene");
+    v.choice("type", type, scene_types(), "The scene to run");
+  }
+  scene.declare(v);
+}
+
+int run(int argc, char** argv) {
+  const Arguments args = parse_arguments(argc, argv);
+  if (args.threads > 0)
+    omp_set_num_threads(args.threads);
+  namespace fs = std::filesystem;
+  if (!fs::exists(args.scene_file))
+    throw InputError("Scene file '" + args.scene_file + "' not found.");
+  const bool is_prm = fs::path(args.scene_file).extension() == ".prm";
+  const std::vector<PrmEntry> entries =
+      is_prm ? scan_prm_file(args.scene_file) : std::vector<PrmEntry>{};
+  std::string type = find_scene_type(args, entries);
+  parse_choice("Scene/type", type, scene_types());
+  std::unique_ptr<Scene> scene = make_scene(type);
+  const std::string base_dir = fs::path(args.scene_file).parent_path().string();
+
+  std::string parameters_text;
+  {
+    dealii::ParameterHandler prm;
+    PrmDeclarer declarer(prm);
+    visit_all(declarer, *scene, type);
+    if (is_prm)
+      check_known_entries(entries, declarer.paths(), args.scene_file, type);
+    for (const auto& [path, value] : args.sets)
+      if (std::find(declarer.paths().begin(), declarer.paths().end(), path) ==
+          declarer.paths().end())
+        throw InputError("Unknown parameter '" + path + "' given with --set for scene type '" +
+                         type + "'; run with --print-parameters to list this scene's parameters.");
+    try {
+      prm.parse_input(args.scene_file, "", false, true);
+      for (const auto& [path, value] : args.sets) {
+        const auto parts = split_path(path);
+        for (std::size_t i = 0; i + 1 < parts.size(); ++i)
+          prm.enter_subsection(parts[i]);
+        prm.set(parts.back(), value);
+        for (std::size_t i = 0; i + 1 < parts.size(); ++i)
+          prm.leave_subsection();
+      }
+    } catch (const dealii::ExceptionBase& e) {
+      std::ostringstream info;
+      e.print_info(info);
+      throw InputError("Cannot read scene file '" + args.scene_file + "': " + info.str());
+    }
+    PrmReader reader(prm, base_dir.empty() ? "." : base_dir);
+    visit_all(reader, *scene, type);
+    scene->check();
+    std::ostringstream text;
+    prm.print_parameters(text, dealii::ParameterHandler::PRM);
+    parameters_text = text.str();
+    if (args.print_parameters) {
+      std::cout << parameters_text;
+      return 0;
+    }
+  } // the ParameterHandler is gone before anything is built
+
+  RunOptions options;
+  options.scene_file = args.scene_file;
+  options.output_dir = args.output_dir.empty()
+                           ? (fs::path("out") / fs::path(args.scene_file).stem()).string()
+                           : args.output_dir;
+  options.parameters_text = parameters_text;
+  options.benchmark = args.benchmark;
+  options.benchmark_steps = args.benchmark_steps;
+
+  scene->build();
+  return run_scene(*scene, options);
+}
+
+} // namespace
+
+int main(int argc, char** argv) {
+  try {
+    return run(argc, argv);
+  } catch (const caisson::InputError& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    return 2;
+  } catch (const caisson::InstabilityError& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    return 3;
+  } catch (const std::exception& e) {
+    std::cerr << "internal error: " << e.what() << "\n";
+    return 1;
+  }
+}

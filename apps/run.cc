@@ -1,0 +1,284 @@
+#include "apps/run.h"
+
+#include <omp.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <iostream>
+#include <map>
+
+#include "common/error.h"
+#include "common/files.h"
+#include "sph/io/particle_output.h"
+
+#ifndef CAISSON_SCRIPTS_DIR
+#define CAISSON_SCRIPTS_DIR "apps/scripts"
+#endif
+
+namespace caisson::app {
+
+namespace fs = std::filesystem;
+using Clock = std::chrono::steady_clock;
+
+namespace {
+
+double since(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+std::string format_duration(double s) {
+  char buf[32];
+  if (s < 0 || !std::isfinite(s))
+    return "?";
+  const long t = static_cast<long>(s + 0.5);
+  if (t >= 3600)
+    std::snprintf(buf, sizeof(buf), "%ld:%02ld:%02ld", t / 3600, (t / 60) % 60, t % 60);
+  else
+    std::snprintf(buf, sizeof(buf), "%ld:%02ld", t / 60, t % 60);
+  return buf;
+}
+
+/// Counts of moving particles per phase.
+Json particle_counts(sph::ParticleSystem<2>* sys, long& moving) {
+  Json j = Json::object();
+  moving = 0;
+  if (!sys)
+    return j;
+  if (sys->water) {
+    j["water"] = static_cast<long>(sys->water->size());
+    moving += static_cast<long>(sys->water->size());
+  }
+  if (sys->walls)
+    j["walls"] = static_cast<long>(sys->walls->size());
+  return j;
+}
+
+/// Time-step statistics over the run.
+struct StepStats {
+  long steps = 0;
+  double dt_min = 1e300, dt_max = 0, dt_sum = 0;
+  std::map<std::string, long> criteria;
+  void add(const sph::TimeStepChoice& c) {
+    ++steps;
+    dt_min = std::min(dt_min, c.dt);
+    dt_max = std::max(dt_max, c.dt);
+    dt_sum += c.dt;
+    ++criteria[c.criterion];
+  }
+  Json json() const {
+    Json j = Json::object();
+    j["min"] = steps ? dt_min : 0.0;
+    j["max"] = dt_max;
+    j["mean"] = steps ? dt_sum / static_cast<double>(steps) : 0.0;
+    Json c = Json::object();
+    for (const auto& [k, v] : criteria)
+      c[k] = v;
+    j["criteria"] = c;
+    return j;
+  }
+};
+
+void make_plots(const Scene& scene, const std::string& out_dir) {
+  const std::string script = scene.plot_script();
+  if (script.empty())
+    return;
+  fs::path path = fs::path(CAISSON_SCRIPTS_DIR) / script;
+  if (!fs::exists(path)) {
+    std::cerr << "warning: plot script " << path << " not found; no PNG made\n";
+    return;
+  }
+  const std::string cmd = "/usr/bin/python3 '" + path.string() + "' '" + out_dir + "'";
+  const int rc = std::system(cmd.c_str());
+  if (rc != 0)
+    std::cerr << "warning: plotting failed (" << cmd << " returned " << rc
+              << "); is python3-matplotlib installed? The results are complete without it.\n";
+}
+
+int run_benchmark(Scene& scene, const RunOptions& options) {
+  auto* sys = scene.particles();
+  if (!sys)
+    throw InputError("--benchmark needs a scene with particles.");
+  for (int i = 0; i < 10; ++i)
+    scene.step();
+  sys->timers() = sph::StepTimers();
+  const auto t0 = Clock::now();
+  for (int i = 0; i < options.benchmark_steps; ++i)
+    scene.step();
+  const double wall = since(t0);
+  long moving = 0;
+  const Json counts = particle_counts(sys, moving);
+  const double pss = static_cast<double>(moving) * options.benchmark_steps / wall;
+  const auto& t = sys->timers();
+  const double per = 1e3 / options.benchmark_steps;
+  const double total = t.neighbours + t.interactions + t.integration;
+  std::printf("benchmark: scene %s, %ld moving particles (%s), %d threads\n", scene.type().c_str(),
+              moving, counts.dump(-1).c_str(), omp_get_max_threads());
+  std::printf("  steps: %d, wall %.3f s, %.3f ms per step\n", options.benchmark_steps, wall,
+              1e3 * wall / options.benchmark_steps);
+  std::printf("  particle-steps per second: %.4g\n", pss);
+  std::printf("  per step: neighbour search %.3f ms (%.0f%%), interactions %.3f ms (%.0f%%), "
+              "integration %.3f ms (%.0f%%)\n",
+              t.neighbours * per, 100 * t.neighbours / total, t.interactions * per,
+              100 * t.interactions / total, t.integration * per, 100 * t.integration / total);
+  Json j = Json::object();
+  j["scene"] = scene.type();
+  j["particles"] = counts;
+  j["threads"] = omp_get_max_threads();
+  j["steps"] = options.benchmark_steps;
+  j["wall_seconds"] = wall;
+  j["particle_steps_per_second"] = pss;
+  Json split = Json::object();
+  split["neighbours_ms"] = t.neighbours * per;
+  split["interactions_ms"] = t.interactions * per;
+  split["integration_ms"] = t.integration * per;
+  j["per_step"] = split;
+  fs::create_directories(options.output_dir);
+  write_file_atomically((fs::path(options.output_dir) / "benchmark.json").string(),
+                        j.dump() + "\n");
+  return 0;
+}
+
+} // namespace
+
+int run_scene(Scene& scene, const RunOptions& options) {
+  fs::create_directories(options.output_dir);
+  if (options.benchmark)
+    return run_benchmark(scene, options);
+
+  const std::string out = options.output_dir;
+  write_file_atomically((fs::path(out) / "parameters.prm").string(), options.parameters_text);
+  const auto t0 = Clock::now();
+
+  Json summary = Json::object();
+  summary["scene"] = scene.type();
+  summary["scene_file"] = options.scene_file;
+  summary["threads"] = omp_get_max_threads();
+
+  if (!scene.has_time_loop()) {
+    scene.run_static(out, summary);
+    summary["status"] = "completed";
+    summary["wall_seconds"] = since(t0);
+    summary["steps"] = 0;
+    write_file_atomically((fs::path(out) / "summary.json").string(), summary.dump() + "\n");
+    if (scene.output().plots)
+      make_plots(scene, out);
+    return 0;
+  }
+
+  auto* sys = scene.particles();
+  std::vector<std::string> columns = {"time", "step", "dt", "dt_criterion", "wall_seconds"};
+  for (const auto& c : scene.columns())
+    columns.push_back(c);
+  CsvWriter ts((fs::path(out) / "timeseries.csv").string(), columns);
+  std::unique_ptr<sph::io::ParticleOutput<2>> particles;
+  const auto& op = scene.output();
+  if (op.particles && sys)
+    particles = std::make_unique<sph::io::ParticleOutput<2>>(out);
+
+  const double end = scene.end_time();
+  const bool terminal = isatty(fileno(stdout));
+  StepStats stats;
+  sph::TimeStepChoice last;
+  last.criterion = "initial";
+
+  const auto sample = [&](double time, long step) {
+    std::vector<std::string> row = {format_real(time), std::to_string(step), format_real(last.dt),
+                                    last.criterion, format_real(since(t0))};
+    for (double v : scene.values())
+      row.push_back(format_real(v));
+    ts.row(row);
+  };
+  const auto write_particles = [&]() {
+    if (!particles)
+      return;
+    const auto to = Clock::now();
+    sys->refresh_output_fields();
+    particles->write(*sys);
+    sys->timers().other += since(to);
+  };
+
+  double next_sample = 0.0, next_output = 0.0;
+  const double t_eps = 1e-12 * end;
+  std::string failure;
+  auto last_progress = Clock::now();
+  try {
+    sample(sys->time(), sys->step_count());
+    write_particles();
+    next_sample = op.timeseries_interval;
+    next_output = op.particle_interval > 0 ? op.particle_interval : end;
+    while (sys->time() < end - t_eps) {
+      last = scene.step();
+      stats.add(last);
+      const double t = sys->time();
+      const bool at_end = t >= end - t_eps;
+      if (t >= next_sample - t_eps || at_end) {
+        sample(t, sys->step_count());
+        while (next_sample <= t + t_eps)
+          next_sample += op.timeseries_interval > 0 ? op.timeseries_interval : 1e300;
+        if (op.timeseries_interval == 0)
+          next_sample = t;
+      }
+      if (t >= next_output - t_eps || at_end) {
+        write_particles();
+        while (next_output <= t + t_eps)
+          next_output += op.particle_interval > 0 ? op.particle_interval : end;
+      }
+      if (terminal && (since(last_progress) > 0.5 || at_end)) {
+        last_progress = Clock::now();
+        const double wall = since(t0);
+        const double frac = t / end;
+        std::printf("\r  %5.1f%%  t = %.4g s  %.0f steps/s  left %s   ", 100 * frac, t,
+                    static_cast<double>(stats.steps) / wall,
+                    format_duration(frac > 0 ? wall * (1 - frac) / frac : -1).c_str());
+        std::fflush(stdout);
+      }
+    }
+    if (terminal)
+      std::printf("\n");
+  } catch (const InstabilityError& e) {
+    if (terminal)
+      std::printf("\n");
+    failure = e.what();
+  }
+
+  const double wall = since(t0);
+  long moving = 0;
+  summary["status"] = failure.empty() ? "completed" : "unstable";
+  if (!failure.empty())
+    summary["message"] = failure;
+  summary["end_time"] = end;
+  summary["simulated_time"] = sys->time();
+  summary["wall_seconds"] = wall;
+  summary["steps"] = sys->step_count();
+  summary["particles"] = particle_counts(sys, moving);
+  summary["particle_steps_per_second"] =
+      wall > 0 ? static_cast<double>(moving) * static_cast<double>(stats.steps) / wall : 0.0;
+  summary["time_step"] = stats.json();
+  {
+    const auto& t = sys->timers();
+    Json tj = Json::object();
+    tj["neighbours"] = t.neighbours;
+    tj["interactions"] = t.interactions;
+    tj["integration"] = t.integration;
+    tj["output_and_other"] = t.other;
+    summary["timers_seconds"] = tj;
+  }
+  summary["errors"] = Json::object();
+  if (failure.empty())
+    scene.finish(out, summary);
+  write_file_atomically((fs::path(out) / "summary.json").string(), summary.dump() + "\n");
+  if (!failure.empty()) {
+    std::cerr << "error: " << failure << "\n"
+              << "The outputs up to the last good state are in " << out << ".\n";
+    return 3;
+  }
+  if (op.plots)
+    make_plots(scene, out);
+  return 0;
+}
+
+} // namespace caisson::app

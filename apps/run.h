@@ -1,0 +1,24 @@
+#pragma once
+/// @file
+/// The run loop shared by every scene: outputs, progress line, summary, plots, benchmark.
+
+#include <string>
+
+#include "apps/scene.h"
+
+namespace caisson::app {
+
+/// How to run a scene.
+struct RunOptions {
+  std::string scene_file;      ///< the .prm it came from
+  std::string output_dir;      ///< where everything goes
+  std::string parameters_text; ///< effective parameters, written to parameters.prm
+  bool benchmark = false;      ///< time steps only, no output
+  int benchmark_steps = 200;   ///< timed steps of a benchmark (after 10 warm-up steps)
+};
+
+/// Runs the scene (built already) to its end time.  Returns the process exit code: 0 done,
+/// 3 stopped as unstable (the message is in summary.json and on stderr).
+int run_scene(Scene& scene, const RunOptions& options);
+
+} // namespace caisson::app

@@ -1,0 +1,52 @@
+#include "apps/scene.h"
+
+#include <algorithm>
+
+namespace caisson::app {
+
+void OutputParameters::declare(ParameterVisitor& v) {
+  Section s(v, "Output");
+  v.real("particle_interval", particle_interval, "s", Range::non_negative(),
+         "Time between particle outputs (HDF5 + XDMF); 0 = first and last state only");
+  v.real("timeseries_interval", timeseries_interval, "s", Range::non_negative(),
+         "Time between rows of timeseries.csv; 0 = every step");
+  v.flag("particles", particles, "Write the particle fields");
+  v.flag("plots", plots, "Make the PNG plots at the end (needs python3-matplotlib)");
+}
+
+sph::TimeStepChoice Scene::step() {
+  auto& sys = *particles();
+  sys.update_neighbours();
+  sys.compute_rates();
+  auto choice = sys.choose_time_step();
+  const double left = end_time() - sys.time();
+  if (choice.dt > left && left > 0)
+    choice.dt = left;
+  sys.integrate(choice.dt, choice.criterion);
+  sys.check_state();
+  return choice;
+}
+
+void ParticleScene::declare_common(ParameterVisitor& v) {
+  {
+    Section s(v, "Time");
+    time_.declare(v);
+  }
+  {
+    Section s(v, "Kernel");
+    kernel_.declare(v);
+  }
+  {
+    Section s(v, "Gravity");
+    v.real("g", gravity_, "m/s^2", Range::non_negative(),
+           "Gravitational acceleration, acting in -y");
+  }
+  output_.declare(v);
+}
+
+void ParticleScene::make_system(double dx) {
+  system_ =
+      std::make_unique<sph::ParticleSystem<2>>(dx, kernel_, time_, sph::Vec<2>(0.0, -gravity_));
+}
+
+} // namespace caisson::app

@@ -1,0 +1,92 @@
+#pragma once
+/// @file
+/// A scene: what to build, which parameters it reads, which columns it adds to the time series,
+/// and how its result is checked against its reference.  The run loop (run.h) is shared by all
+/// scenes; a scene composes physics modules, it does not copy them.
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "common/json.h"
+#include "common/parameters.h"
+#include "sph/solver/system.h"
+
+namespace caisson::app {
+
+/// Output settings (section "Output").
+struct OutputParameters {
+  double particle_interval = 0.1;    ///< time between particle outputs [s]; 0 = first and last
+  double timeseries_interval = 0.01; ///< time between time-series rows [s]; 0 = every step
+  bool particles = true;             ///< write particle fields (HDF5 + XDMF)
+  bool plots = true;                 ///< make the PNG plots at the end
+
+  void declare(ParameterVisitor& v);
+};
+
+/// The interface every scene implements.
+class Scene {
+public:
+  virtual ~Scene() = default;
+
+  /// The scene type (the value of Scene/type).
+  virtual std::string type() const = 0;
+  /// Declares every parameter the scene uses: its own section and those of its modules.
+  /// Called twice: once to declare (defaults), once to read the parsed values.
+  virtual void declare(ParameterVisitor& v) = 0;
+  /// Cross-parameter checks after reading (InputError naming the parameter).
+  virtual void check() const {}
+  /// Builds everything the scene needs (only that).
+  virtual void build() = 0;
+
+  /// The particle system (null for a scene without particles).
+  virtual sph::ParticleSystem<2>* particles() { return nullptr; }
+  /// Advances one step; returns the step taken.  Default: the SPH-only step.
+  virtual sph::TimeStepChoice step();
+  /// Simulated end time [s].
+  virtual double end_time() const = 0;
+  /// The output settings.
+  virtual const OutputParameters& output() const = 0;
+
+  /// The scene's own time-series columns and their values at the current state.
+  virtual std::vector<std::string> columns() const { return {}; }
+  virtual std::vector<double> values() { return {}; }
+
+  /// After the last step: errors against the reference (summary["errors"]), scene figures, and
+  /// any extra files (CSV for the plots).
+  virtual void finish(const std::string& out_dir, Json& summary) = 0;
+  /// The plot script in apps/scripts (empty = none); it is called as `python3 script OUT_DIR`.
+  virtual std::string plot_script() const { return ""; }
+
+  /// Scenes without a time loop (FE only) return false and do their work in run_static().
+  virtual bool has_time_loop() const { return true; }
+  virtual void run_static(const std::string& /*out_dir*/, Json& /*summary*/) {}
+};
+
+/// The scene types, in the order --help lists them.
+std::vector<std::string> scene_types();
+/// Creates a scene by type; throws InputError for an unknown type.
+std::unique_ptr<Scene> make_scene(const std::string& type);
+
+/// The parameters every particle scene has (sections Time, Kernel, Output, Gravity) and the
+/// particle system they build; scenes derive from it.
+class ParticleScene : public Scene {
+public:
+  sph::ParticleSystem<2>* particles() override { return system_.get(); }
+  double end_time() const override { return time_.end_time; }
+  const OutputParameters& output() const override { return output_; }
+
+protected:
+  /// Declares Time, Kernel and Output (a scene calls it from declare()).
+  void declare_common(ParameterVisitor& v);
+  /// Creates the particle system with spacing dx.
+  void make_system(double dx);
+
+  sph::TimeSteppingParameters time_;
+  sph::KernelParameters kernel_;
+  OutputParameters output_;
+  double gravity_ = 9.81; ///< |g| [m/s^2], acting in -y
+  std::unique_ptr<sph::ParticleSystem<2>> system_;
+};
+
+} // namespace caisson::app

@@ -1,0 +1,61 @@
+#include "sph/boundary/walls.h"
+
+#include <cmath>
+
+#include "sph/water/water.h"
+
+namespace caisson::sph {
+
+template <int dim>
+void extrapolate_water_to_walls(WallPhase<dim>& walls, const WaterPhase<dim>& water,
+                                const CellGrid<dim>& grid, const CellList<dim>& water_cells,
+                                const WendlandC2<dim>& kernel, const WaterModel<dim>& model) {
+  const long n = static_cast<long>(walls.size());
+  const Vec<dim> g = model.gravity();
+  const auto& eos = model.eos();
+#pragma omp parallel for schedule(static)
+  for (long iw = 0; iw < n; ++iw) {
+    const auto w = static_cast<std::size_t>(iw);
+    double sum_w = 0.0, sum_pw = 0.0;
+    Vec<dim> sum_rho_r = Vec<dim>::Zero();
+    Vec<dim> sum_v = Vec<dim>::Zero();
+    for_each_neighbour(grid, water_cells, walls.x[w], kernel.support2(),
+                       [&](int jf, const Vec<dim>& xwf, double r2) {
+                         const auto f = static_cast<std::size_t>(jf);
+                         const double wk = kernel.w(std::sqrt(r2));
+                         sum_w += wk;
+                         sum_pw += water.p[f] * wk;
+                         sum_rho_r += (water.rho[f] * wk) * xwf;
+                         sum_v += wk * water.v[f];
+                       });
+    double p = 0.0;
+    Vec<dim> v_tilde = Vec<dim>::Zero();
+    if (sum_w > 0.0) {
+      // Fixed walls: a_w = 0.
+      p = (sum_pw + g.dot(sum_rho_r)) / sum_w;
+      v_tilde = sum_v / sum_w;
+    }
+    // Keep the dummy density physical (the EOS inverse needs p > -B).
+    const double p_min = -0.9 * eos.b();
+    if (p < p_min)
+      p = p_min;
+    const double rho = eos.density(p);
+    walls.p[w] = p;
+    walls.rho[w] = rho;
+    walls.m[w] = rho * walls.volume[w];
+    walls.p_rho2[w] = p / (rho * rho);
+    walls.c[w] = eos.sound_speed(rho);
+    walls.v_visc[w] = walls.slip[w] == static_cast<char>(WallSlip::no_slip)
+                          ? Vec<dim>(2.0 * walls.v_wall[w] - v_tilde)
+                          : v_tilde;
+  }
+}
+
+template void extrapolate_water_to_walls(WallPhase<2>&, const WaterPhase<2>&, const CellGrid<2>&,
+                                         const CellList<2>&, const WendlandC2<2>&,
+                                         const WaterModel<2>&);
+template void extrapolate_water_to_walls(WallPhase<3>&, const WaterPhase<3>&, const CellGrid<3>&,
+                                         const CellList<3>&, const WendlandC2<3>&,
+                                         const WaterModel<3>&);
+
+} // namespace caisson::sph

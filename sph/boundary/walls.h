@@ -1,0 +1,85 @@
+#pragma once
+/// @file
+/// Fixed walls made of dummy (boundary) particles, several layers thick (the kernel support).
+///
+/// Every step the wall particles take pressure and density from the water around them
+/// (Adami, Hu & Adams 2012, J. Comput. Phys. 231:7057, eq 27):
+///   p_w = [ sum_f p_f W_wf + (g - a_w) . sum_f rho_f (x_w - x_f) W_wf ] / sum_f W_wf,
+///   rho_w = EOS^-1(p_w),
+/// and a velocity for the viscous terms: no-slip  v_w = 2 v_wall - v~_w,  free-slip  v_w = v~_w,
+/// with v~_w = sum_f v_f W_wf / sum_f W_wf.  The continuity equation uses the wall's own
+/// velocity v_wall.  This gives the paper's boundary conditions I (free slip, the symmetry plane)
+/// and II (no slip).
+
+#include <cstdint>
+#include <vector>
+
+#include "sph/core/kernel.h"
+#include "sph/core/neighbour_search.h"
+#include "sph/core/particles.h"
+
+namespace caisson::sph {
+
+template <int dim>
+struct WaterPhase;
+template <int dim>
+class WaterModel;
+
+/// Boundary condition of a wall particle.
+enum class WallSlip : char { no_slip = 0, free_slip = 1 };
+
+/// The dummy particles of the fixed walls.
+template <int dim>
+struct WallPhase {
+  std::vector<Vec<dim>> x;      ///< position [m]
+  std::vector<Vec<dim>> v_wall; ///< prescribed wall velocity [m/s]
+  std::vector<double> volume;   ///< particle volume dx^dim [m^dim]
+  std::vector<char> slip;       ///< WallSlip per particle
+  std::vector<std::int64_t> id; ///< persistent id
+  // Extrapolated from the water every step (Adami et al. 2012):
+  std::vector<double> p;        ///< pressure [Pa]
+  std::vector<double> rho;      ///< density [kg/m^3]
+  std::vector<double> m;        ///< mass rho * volume [kg]
+  std::vector<double> p_rho2;   ///< p / rho^2
+  std::vector<double> c;        ///< speed of sound [m/s]
+  std::vector<Vec<dim>> v_visc; ///< velocity seen by the viscous terms [m/s]
+
+  std::size_t size() const { return x.size(); }
+
+  void push_back(const Vec<dim>& pos, double vol, WallSlip s, std::int64_t pid) {
+    x.push_back(pos);
+    v_wall.push_back(Vec<dim>::Zero());
+    volume.push_back(vol);
+    slip.push_back(static_cast<char>(s));
+    id.push_back(pid);
+    p.push_back(0.0);
+    rho.push_back(0.0);
+    m.push_back(0.0);
+    p_rho2.push_back(0.0);
+    c.push_back(0.0);
+    v_visc.push_back(Vec<dim>::Zero());
+  }
+
+  template <class F>
+  void for_each_array(F&& f) {
+    f("position", x, kState | kOutput);
+    f("wall_velocity", v_wall, kState);
+    f("volume", volume, kState);
+    f("slip", slip, kState | kOutput);
+    f("id", id, kState | kOutput);
+    f("pressure", p, kOutput);
+    f("density", rho, kOutput);
+    f("mass", m, kScratch);
+    f("p_over_rho2", p_rho2, kScratch);
+    f("sound_speed", c, kScratch);
+    f("velocity", v_visc, kOutput);
+  }
+};
+
+/// Extrapolates pressure, density and viscous velocity from the water to every wall particle.
+template <int dim>
+void extrapolate_water_to_walls(WallPhase<dim>& walls, const WaterPhase<dim>& water,
+                                const CellGrid<dim>& grid, const CellList<dim>& water_cells,
+                                const WendlandC2<dim>& kernel, const WaterModel<dim>& model);
+
+} // namespace caisson::sph

@@ -1,0 +1,144 @@
+#include "sph/soil/drucker_prager.h"
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace caisson::sph {
+
+namespace {
+
+constexpr double pi = 3.14159265358979323846;
+
+/// A visitor that checks the current value of every entry against its declared range, with the
+/// same message a reader gives.  Running declare() with it re-checks a struct filled in code
+/// against exactly the ranges the readers enforce.
+class RangeChecker : public ParameterVisitor {
+public:
+  explicit RangeChecker(std::string section) { path_.push_back(std::move(section)); }
+
+  void enter(const std::string& name) override { path_.push_back(name); }
+  void leave() override { path_.pop_back(); }
+  void real(const std::string& key, double& value, const std::string& unit, const Range& range,
+            const std::string&) override {
+    if (!range.contains(value))
+      throw_out_of_range(join_path(path_, key), value, range, unit);
+  }
+  void integer(const std::string& key, int& value, const Range& range,
+               const std::string&) override {
+    if (!range.contains(static_cast<double>(value)))
+      throw_out_of_range(join_path(path_, key), static_cast<double>(value), range, "-");
+  }
+  void flag(const std::string&, bool&, const std::string&) override {}
+  void choice(const std::string& key, std::string& value, const std::vector<std::string>& options,
+              const std::string&) override {
+    parse_choice(join_path(path_, key), value, options);
+  }
+  void text(const std::string&, std::string&, const std::string&) override {}
+  void file(const std::string&, std::string&, const std::string&) override {}
+  void reals(const std::string& key, std::vector<double>& value, const std::string& unit,
+             const Range& range, const std::string&, int size) override {
+    parse_reals(join_path(path_, key), format_reals(value), unit, range, size);
+  }
+  using ParameterVisitor::choice;
+
+private:
+  std::vector<std::string> path_;
+};
+
+} // namespace
+
+void DruckerPragerParameters::declare(ParameterVisitor& v) {
+  v.real("youngs_modulus", youngs_modulus, "Pa", Range::positive(),
+         "Young's modulus E of the soil skeleton (drained, effective-stress elasticity)");
+  v.real("poisson_ratio", poisson_ratio, "-", Range::open(-1.0, 0.5),
+         "Poisson's ratio nu of the soil skeleton (drained)");
+  v.real("friction_angle", friction_angle, "deg", Range::closed_open(0.0, 90.0),
+         "Mohr-Coulomb friction angle phi; gives the Drucker-Prager alpha_phi through "
+         "Soil/matching (0: von Mises cylinder, needs a cohesion)");
+  v.real("dilatancy_angle", dilatancy_angle, "deg", Range::closed_open(0.0, 90.0),
+         "dilatancy angle psi of the plastic potential, at most Soil/friction_angle (0: no "
+         "plastic volume change; equal to phi: associated flow)");
+  v.real("cohesion", cohesion, "Pa", Range::non_negative(),
+         "Mohr-Coulomb cohesion c (effective stress); gives the Drucker-Prager k_c through "
+         "Soil/matching");
+  v.choice("matching", matching,
+           {{"plane_strain", Matching::plane_strain},
+            {"compression_cone", Matching::compression_cone},
+            {"extension_cone", Matching::extension_cone}},
+           "fit of the Drucker-Prager cone to Mohr-Coulomb: plane_strain (Bui et al. 2008, "
+           "alpha = tan(phi)/sqrt(9 + 12 tan^2 phi), k_c = 3c/sqrt(9 + 12 tan^2 phi)), "
+           "compression_cone (outer cone, triaxial compression corners) or extension_cone "
+           "(inner cone, triaxial extension corners)");
+}
+
+void DruckerPragerParameters::check() const {
+  if (matching != Matching::plane_strain && matching != Matching::compression_cone &&
+      matching != Matching::extension_cone)
+    throw InputError("Parameter 'Soil/matching' has an unknown value " +
+                     std::to_string(static_cast<int>(matching)) +
+                     "; allowed: plane_strain, compression_cone, extension_cone.");
+  DruckerPragerParameters copy = *this;
+  RangeChecker checker("Soil");
+  copy.declare(checker);
+
+  if (dilatancy_angle > friction_angle)
+    throw_out_of_range("Soil/dilatancy_angle", dilatancy_angle, Range::closed(0.0, friction_angle),
+                       "deg", "must not exceed Soil/friction_angle");
+  if (friction_angle == 0.0 && cohesion == 0.0)
+    throw_out_of_range("Soil/cohesion", cohesion, Range::positive(), "Pa",
+                       "a soil with Soil/friction_angle = 0 has no strength without cohesion");
+}
+
+double drucker_prager_alpha(double angle_deg, DruckerPragerParameters::Matching matching) {
+  const double a = angle_deg * pi / 180.0;
+  using M = DruckerPragerParameters::Matching;
+  switch (matching) {
+  case M::plane_strain: {
+    const double t = std::tan(a);
+    return t / std::sqrt(9.0 + 12.0 * t * t);
+  }
+  case M::compression_cone:
+    return 2.0 * std::sin(a) / (std::sqrt(3.0) * (3.0 - std::sin(a)));
+  case M::extension_cone:
+    return 2.0 * std::sin(a) / (std::sqrt(3.0) * (3.0 + std::sin(a)));
+  }
+  return 0.0;
+}
+
+double drucker_prager_k_c(double cohesion, double friction_angle_deg,
+                          DruckerPragerParameters::Matching matching) {
+  const double a = friction_angle_deg * pi / 180.0;
+  using M = DruckerPragerParameters::Matching;
+  switch (matching) {
+  case M::plane_strain: {
+    const double t = std::tan(a);
+    return 3.0 * cohesion / std::sqrt(9.0 + 12.0 * t * t);
+  }
+  case M::compression_cone:
+    return 6.0 * cohesion * std::cos(a) / (std::sqrt(3.0) * (3.0 - std::sin(a)));
+  case M::extension_cone:
+    return 6.0 * cohesion * std::cos(a) / (std::sqrt(3.0) * (3.0 + std::sin(a)));
+  }
+  return 0.0;
+}
+
+DruckerPrager::DruckerPrager(const DruckerPragerParameters& p)
+    : p_(p) {
+  p_.check();
+  const double e = p_.youngs_modulus;
+  const double nu = p_.poisson_ratio;
+  bulk_ = e / (3.0 * (1.0 - 2.0 * nu));
+  shear_ = e / (2.0 * (1.0 + nu));
+  alpha_phi_ = drucker_prager_alpha(p_.friction_angle, p_.matching);
+  alpha_psi_ = drucker_prager_alpha(p_.dilatancy_angle, p_.matching);
+  k_c_ = drucker_prager_k_c(p_.cohesion, p_.friction_angle, p_.matching);
+  apex_I1_ = alpha_phi_ > 0.0 ? k_c_ / alpha_phi_ : std::numeric_limits<double>::infinity();
+  lame_lambda_ = bulk_ - 2.0 / 3.0 * shear_;
+  inverse_cone_denominator_ = 1.0 / (shear_ + 9.0 * bulk_ * alpha_phi_ * alpha_psi_);
+  cone_equivalent_strain_factor_ = std::sqrt(1.0 / 3.0 + 2.0 * alpha_psi_ * alpha_psi_);
+}
+
+} // namespace caisson::sph

@@ -1,0 +1,232 @@
+#include "sph/solver/system.h"
+
+#include <chrono>
+#include <cmath>
+#include <sstream>
+
+#include "common/error.h"
+
+namespace caisson::sph {
+
+namespace {
+double seconds_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+using Clock = std::chrono::steady_clock;
+} // namespace
+
+void KernelParameters::declare(ParameterVisitor& v) {
+  v.real("smoothing_ratio", smoothing_ratio, "-", Range::closed(1.0, 3.0),
+         "Smoothing length over particle spacing h/dx (Wendland C2, support 2h)");
+}
+
+template <int dim>
+ParticleSystem<dim>::ParticleSystem(double dx, const KernelParameters& kernel,
+                                    const TimeSteppingParameters& time, const Vec<dim>& gravity)
+    : dx_(dx)
+    , kernel_(kernel.smoothing_ratio * dx)
+    , time_params_(time)
+    , gravity_(gravity) {
+  if (!(dx > 0))
+    throw_out_of_range("Domain/dx", dx, Range::positive(), "m");
+  if (!Range::closed(1.0, 3.0).contains(kernel.smoothing_ratio))
+    throw_out_of_range("Kernel/smoothing_ratio", kernel.smoothing_ratio, Range::closed(1.0, 3.0),
+                       "-");
+}
+
+template <int dim>
+void ParticleSystem<dim>::initialise() {
+  if (water)
+    water->resize_fields();
+  if (water && !water_model)
+    throw std::logic_error("ParticleSystem: a water phase needs a water model");
+  domain_ = BoundingBox<dim>();
+  if (water)
+    domain_.extend(bounding_box(water->x));
+  if (walls) {
+    domain_.extend(bounding_box(walls->x));
+    // Walls never move: sort them into cell order once.
+    CellGrid<dim> g;
+    g.setup(bounding_box(walls->x), kernel_.support());
+    CellList<dim> l;
+    l.build(g, walls->x);
+    permute_particles(*walls, l.index());
+  }
+  // Grow the domain box by half its size: a particle beyond it has escaped.
+  const Vec<dim> size = domain_.upper - domain_.lower;
+  domain_.lower -= 0.5 * size + Vec<dim>::Constant(kernel_.support());
+  domain_.upper += 0.5 * size + Vec<dim>::Constant(kernel_.support());
+  initialised_ = true;
+
+  // One evaluation of the initial state, to check a user-fixed step before the run.
+  update_neighbours();
+  compute_rates();
+  try {
+    choose_time_step();
+  } catch (const InstabilityError& e) {
+    if (time_params_.fixed_dt > 0)
+      throw InputError(e.what());
+    throw;
+  }
+}
+
+template <int dim>
+void ParticleSystem<dim>::update_neighbours() {
+  const auto t0 = Clock::now();
+  BoundingBox<dim> box;
+  if (water)
+    box.extend(bounding_box(water->x));
+  if (walls)
+    box.extend(bounding_box(walls->x));
+  grid_.setup(box, kernel_.support());
+  if (water) {
+    water_cells_.build(grid_, water->x);
+    const int every = time_params_.reorder_interval;
+    if (every > 0 && step_ % every == 0) {
+      permute_particles(*water, water_cells_.index());
+      water_cells_.build(grid_, water->x);
+    }
+  }
+  if (walls)
+    wall_cells_.build(grid_, walls->x);
+  timers_.neighbours += seconds_since(t0);
+}
+
+template <int dim>
+const SystemRates& ParticleSystem<dim>::compute_rates() {
+  const auto t0 = Clock::now();
+  if (water) {
+    const int shepard = water_model->parameters().shepard_interval;
+    if (shepard > 0 && step_ > 0 && step_ % shepard == 0)
+      water_model->shepard_filter(*water, grid_, water_cells_, kernel_);
+    water_model->update_pressure(*water);
+    if (walls)
+      extrapolate_water_to_walls(*walls, *water, grid_, water_cells_, kernel_, *water_model);
+    rates_.water = water_model->compute_rates(*water, grid_, water_cells_, walls.get(),
+                                              walls ? &wall_cells_ : nullptr, kernel_);
+  }
+  timers_.interactions += seconds_since(t0);
+  return rates_;
+}
+
+template <int dim>
+std::vector<TimeStepLimit> ParticleSystem<dim>::time_step_limits() const {
+  std::vector<TimeStepLimit> limits;
+  const double h = kernel_.h();
+  if (water && water->size() > 0) {
+    const auto& r = rates_.water;
+    limits.push_back({"acoustic", time_params_.acoustic_factor * h / r.max_signal_speed, "water",
+                      r.max_signal_particle});
+    if (r.max_acceleration > 0)
+      limits.push_back({"force", time_params_.force_factor * std::sqrt(h / r.max_acceleration),
+                        "water", r.max_acceleration_particle});
+    const double mu = water_model->parameters().dynamic_viscosity;
+    if (mu > 0)
+      limits.push_back(
+          {"viscous",
+           time_params_.viscous_factor * h * h * water_model->parameters().reference_density / mu,
+           "water", -1});
+  }
+  return limits;
+}
+
+template <int dim>
+TimeStepChoice
+ParticleSystem<dim>::choose_time_step(const std::vector<TimeStepLimit>& extra) const {
+  auto limits = time_step_limits();
+  limits.insert(limits.end(), extra.begin(), extra.end());
+  return sph::choose_time_step(time_params_, limits,
+                               [this](const TimeStepLimit& l) { return describe(l); });
+}
+
+template <int dim>
+void ParticleSystem<dim>::integrate(double dt, const std::string& criterion) {
+  const auto t0 = Clock::now();
+  dt_criterion_ = criterion;
+  if (water)
+    leapfrog_update(*water, dt_prev_, dt);
+  time_ += dt;
+  dt_prev_ = dt;
+  ++step_;
+  timers_.integration += seconds_since(t0);
+}
+
+template <int dim>
+std::string ParticleSystem<dim>::describe(const std::string& phase, int particle) const {
+  std::ostringstream s;
+  const auto write = [&](const auto& p) {
+    if (particle < 0 || static_cast<std::size_t>(particle) >= p.size()) {
+      s << phase << " particle " << particle;
+      return;
+    }
+    const auto k = static_cast<std::size_t>(particle);
+    s << phase << " particle " << particle << " (id " << p.id[k] << ") at (";
+    for (int d = 0; d < dim; ++d)
+      s << (d ? ", " : "") << format_real(p.x[k][d]);
+    s << ")";
+  };
+  if (phase == "water" && water)
+    write(*water);
+  else if (phase == "wall" && walls)
+    write(*walls);
+  else
+    s << phase << " particle " << particle;
+  return s.str();
+}
+
+template <int dim>
+void ParticleSystem<dim>::check_state() const {
+  const auto t0 = Clock::now();
+  if (water) {
+    const auto& w = *water;
+    const double rho0 = water_model->eos().rho0();
+    const long n = static_cast<long>(w.size());
+    long bad = n;
+#pragma omp parallel for schedule(static) reduction(min : bad)
+    for (long i = 0; i < n; ++i) {
+      const auto k = static_cast<std::size_t>(i);
+      const bool finite = w.x[k].allFinite() && w.v[k].allFinite() && std::isfinite(w.rho[k]);
+      const double ratio = w.rho[k] / rho0;
+      bool outside = false;
+      for (int d = 0; d < dim; ++d)
+        outside = outside || w.x[k][d] < domain_.lower[d] || w.x[k][d] > domain_.upper[d];
+      if (!finite || !(ratio > 0.2 && ratio < 5.0) || outside)
+        bad = std::min(bad, i);
+    }
+    if (bad < n) {
+      const auto k = static_cast<std::size_t>(bad);
+      std::string cause;
+      if (!(w.x[k].allFinite() && w.v[k].allFinite() && std::isfinite(w.rho[k])))
+        cause = "non-finite position, velocity or density";
+      else if (!(w.rho[k] / rho0 > 0.2 && w.rho[k] / rho0 < 5.0))
+        cause = "density ratio rho/rho0 = " + format_real(w.rho[k] / rho0) + " outside (0.2, 5)";
+      else
+        cause = "particle left the domain";
+      throw InstabilityError(
+          "Unstable at t = " + format_real(time_) + " s (step " + std::to_string(step_) +
+          ", dt = " + format_real(dt_prev_) + " s" +
+          (dt_criterion_.empty() ? std::string()
+                                 : " set by the '" + dt_criterion_ + "' criterion") +
+          "): " + cause + " at " + describe("water", static_cast<int>(bad)) + ".");
+    }
+  }
+  timers_.integration += seconds_since(t0);
+}
+
+template <int dim>
+void ParticleSystem<dim>::refresh_output_fields() {
+  if (water)
+    water_model->update_pressure(*water);
+}
+
+template <int dim>
+void ParticleSystem<dim>::set_clock(double time, long step, double dt_prev) {
+  time_ = time;
+  step_ = step;
+  dt_prev_ = dt_prev;
+}
+
+template class ParticleSystem<2>;
+template class ParticleSystem<3>;
+
+} // namespace caisson::sph

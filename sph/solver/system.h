@@ -1,0 +1,122 @@
+#pragma once
+/// @file
+/// The particle system: the phases a scene created, the shared neighbour search, the rate
+/// evaluation, the time-step choice and the integration.  Phases that a scene does not use are
+/// never created (null pointers): a water-only scene has no soil arrays.
+///
+/// One step, as the coupled loop (coupling/coupled_step.h) calls it:
+///   update_neighbours()  -> compute_rates()  -> [contact, structure]  -> choose_time_step()
+///   -> integrate()  -> check_state()
+
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "common/parameters.h"
+#include "sph/boundary/walls.h"
+#include "sph/core/kernel.h"
+#include "sph/core/neighbour_search.h"
+#include "sph/solver/time_step.h"
+#include "sph/water/water.h"
+
+namespace caisson::sph {
+
+/// Kernel parameters (section "Kernel").
+struct KernelParameters {
+  double smoothing_ratio = 1.3; ///< h / dx
+
+  void declare(ParameterVisitor& v);
+};
+
+/// Wall-clock seconds spent in the parts of a step (accumulated).
+struct StepTimers {
+  double neighbours = 0.0;   ///< cell lists and reordering
+  double interactions = 0.0; ///< pressure, wall extrapolation, pair loops
+  double integration = 0.0;  ///< leapfrog update and state checks
+  double other = 0.0;        ///< everything else the caller adds (output, structure)
+};
+
+/// Statistics of the last rate evaluation, per phase (for the time-step criteria).
+struct SystemRates {
+  RateStatistics water;
+};
+
+template <int dim>
+class ParticleSystem {
+public:
+  /// dx: initial particle spacing [m]; gravity [m/s^2].
+  ParticleSystem(double dx, const KernelParameters& kernel, const TimeSteppingParameters& time,
+                 const Vec<dim>& gravity);
+
+  // ---- phases (null when the scene does not use them) ---------------------------------------
+  std::unique_ptr<WaterPhase<dim>> water;
+  std::unique_ptr<WaterModel<dim>> water_model;
+  std::unique_ptr<WallPhase<dim>> walls;
+
+  /// Sizes the per-particle fields, sorts the walls, evaluates the rates once and checks a
+  /// user-fixed step against the stable limit (InputError if it is above).  Call once after the
+  /// scene has created its particles.
+  void initialise();
+
+  // ---- one step, in order --------------------------------------------------------------------
+  /// Rebuilds the grid and the cell lists (and reorders the particles every N steps).
+  void update_neighbours();
+  /// Pressures, wall extrapolation and the rates of every phase at the current state.
+  const SystemRates& compute_rates();
+  /// The time-step limits of the last rate evaluation (acoustic, force, viscous per phase).
+  std::vector<TimeStepLimit> time_step_limits() const;
+  /// Picks the step from the system's limits plus `extra` (e.g. contact).
+  TimeStepChoice choose_time_step(const std::vector<TimeStepLimit>& extra = {}) const;
+  /// Advances every phase by dt (leapfrog) and the clock; `criterion` names the time-step
+  /// criterion that set dt (it appears in instability messages).
+  void integrate(double dt, const std::string& criterion = "");
+  /// Stops the run (InstabilityError naming the particle) on non-finite values, densities far
+  /// from the reference, or particles that left the domain.
+  void check_state() const;
+
+  /// Recomputes fields that are written but not part of the state (water pressure at the
+  /// current density).
+  void refresh_output_fields();
+
+  // ---- queries -------------------------------------------------------------------------------
+  double time() const { return time_; }
+  long step_count() const { return step_; }
+  double dx() const { return dx_; }
+  const WendlandC2<dim>& kernel() const { return kernel_; }
+  const Vec<dim>& gravity() const { return gravity_; }
+  const TimeSteppingParameters& time_parameters() const { return time_params_; }
+  const CellGrid<dim>& grid() const { return grid_; }
+  const CellList<dim>& water_cells() const { return water_cells_; }
+  const CellList<dim>& wall_cells() const { return wall_cells_; }
+  StepTimers& timers() { return timers_; }
+  const StepTimers& timers() const { return timers_; }
+  /// "water particle 12 (id 40) at (0.1, 0.25)".
+  std::string describe(const std::string& phase, int particle) const;
+  std::string describe(const TimeStepLimit& l) const { return describe(l.phase, l.particle); }
+
+  /// Sets the clock (restart).
+  void set_clock(double time, long step, double dt_prev);
+  double previous_dt() const { return dt_prev_; }
+
+private:
+  double dx_;
+  WendlandC2<dim> kernel_;
+  TimeSteppingParameters time_params_;
+  Vec<dim> gravity_;
+
+  CellGrid<dim> grid_;
+  CellList<dim> water_cells_;
+  CellList<dim> wall_cells_;
+  BoundingBox<dim> domain_;
+
+  SystemRates rates_;
+  mutable StepTimers timers_;
+  double time_ = 0.0;
+  double dt_prev_ = 0.0;
+  std::string dt_criterion_;
+  long step_ = 0;
+  bool initialised_ = false;
+};
+
+} // namespace caisson::sph

@@ -1,0 +1,316 @@
+#include "sph/water/water.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "sph/boundary/walls.h"
+
+namespace caisson::sph {
+
+void WaterParameters::declare(ParameterVisitor& v) {
+  v.real("reference_density", reference_density, "kg/m^3", Range::positive(),
+         "Reference (intrinsic) density of water rho_f0");
+  v.real("sound_speed", sound_speed, "m/s", Range::positive(),
+         "Numerical speed of sound c_f at the reference density");
+  v.real("gamma", gamma, "-", Range::open_closed(1.0, 10.0),
+         "Exponent of the Tait equation of state");
+  v.real("dynamic_viscosity", dynamic_viscosity, "Pa s", Range::non_negative(),
+         "Dynamic viscosity mu of water (laminar term)");
+  v.real("artificial_viscosity", artificial_viscosity, "-", Range::closed(0.0, 1.0),
+         "Monaghan artificial-viscosity coefficient alpha");
+  v.choice("density_diffusion", density_diffusion,
+           {{"fourtakas", DensityDiffusion::fourtakas},
+            {"molteni_colagrossi", DensityDiffusion::molteni_colagrossi},
+            {"none", DensityDiffusion::none}},
+           "delta-SPH density diffusion: fourtakas (hydrostatic part removed, default), "
+           "molteni_colagrossi (the paper's eq 25) or none");
+  v.real("delta", delta, "-", Range::closed(0.0, 1.0), "delta-SPH coefficient delta_f");
+  v.integer("shepard_interval", shepard_interval, Range::closed(0, 1e6),
+            "Shepard density re-initialisation (eq 23) every N steps; 0 = never");
+  v.flag("gradient_correction", gradient_correction,
+         "Kernel gradient correction of the pressure term (Bonet & Lok 1999); removes the "
+         "2.6% lattice normalisation error of the Wendland kernel at h/dx = 1.3");
+}
+
+void WaterParameters::check() const {
+  if (!Range::positive().contains(reference_density))
+    throw_out_of_range("Water/reference_density", reference_density, Range::positive(), "kg/m^3");
+  if (!Range::positive().contains(sound_speed))
+    throw_out_of_range("Water/sound_speed", sound_speed, Range::positive(), "m/s");
+  if (!Range::open_closed(1.0, 10.0).contains(gamma))
+    throw_out_of_range("Water/gamma", gamma, Range::open_closed(1.0, 10.0), "-");
+  if (!Range::non_negative().contains(dynamic_viscosity))
+    throw_out_of_range("Water/dynamic_viscosity", dynamic_viscosity, Range::non_negative(), "Pa s");
+  if (!Range::closed(0.0, 1.0).contains(artificial_viscosity))
+    throw_out_of_range("Water/artificial_viscosity", artificial_viscosity, Range::closed(0.0, 1.0),
+                       "-");
+  if (!Range::closed(0.0, 1.0).contains(delta))
+    throw_out_of_range("Water/delta", delta, Range::closed(0.0, 1.0), "-");
+  if (shepard_interval < 0)
+    throw_out_of_range("Water/shepard_interval", shepard_interval, Range::closed(0, 1e6), "-");
+}
+
+TaitEquationOfState::TaitEquationOfState(double rho0, double c0, double gamma)
+    : rho0_(rho0)
+    , inv_rho0_(1.0 / rho0)
+    , c0_(c0)
+    , gamma_(gamma)
+    , b_(rho0 * c0 * c0 / gamma)
+    , gamma7_(gamma == 7.0) {}
+
+double TaitEquationOfState::density(double p) const {
+  const double s = 1.0 + p / b_;
+  return rho0_ * std::pow(s > 1e-6 ? s : 1e-6, 1.0 / gamma_);
+}
+
+double TaitEquationOfState::sound_speed(double rho) const {
+  const double r = rho * inv_rho0_;
+  if (gamma7_)
+    return c0_ * r * r * r;
+  return c0_ * std::pow(r, 0.5 * (gamma_ - 1.0));
+}
+
+void RateStatistics::merge(const RateStatistics& o) {
+  if (o.max_signal_speed > max_signal_speed) {
+    max_signal_speed = o.max_signal_speed;
+    max_signal_particle = o.max_signal_particle;
+  }
+  if (o.max_acceleration > max_acceleration) {
+    max_acceleration = o.max_acceleration;
+    max_acceleration_particle = o.max_acceleration_particle;
+  }
+}
+
+template <int dim>
+WaterModel<dim>::WaterModel(const WaterParameters& params, const Vec<dim>& gravity,
+                            double reference_level)
+    : params_(params)
+    , eos_(params.reference_density, params.sound_speed, params.gamma)
+    , gravity_(gravity)
+    , g_norm_(gravity.norm())
+    , reference_level_(reference_level) {
+  params_.check();
+}
+
+template <int dim>
+double WaterModel<dim>::depth(const Vec<dim>& x) const {
+  if (g_norm_ == 0.0)
+    return 0.0;
+  const double height = -gravity_.dot(x) / g_norm_; // height along -g
+  return std::max(0.0, reference_level_ - height);
+}
+
+template <int dim>
+double WaterModel<dim>::hydrostatic_pressure(const Vec<dim>& x) const {
+  const double gm = eos_.gamma();
+  const double s = 1.0 + (gm - 1.0) / gm * eos_.rho0() * g_norm_ * depth(x) / eos_.b();
+  return eos_.b() * (std::pow(s, gm / (gm - 1.0)) - 1.0);
+}
+
+template <int dim>
+double WaterModel<dim>::hydrostatic_density(const Vec<dim>& x) const {
+  const double gm = eos_.gamma();
+  const double s = 1.0 + (gm - 1.0) / gm * eos_.rho0() * g_norm_ * depth(x) / eos_.b();
+  return eos_.rho0() * std::pow(s, 1.0 / (gm - 1.0));
+}
+
+template <int dim>
+void WaterModel<dim>::update_pressure(WaterPhase<dim>& w) const {
+  const long n = static_cast<long>(w.size());
+  const bool fourtakas = params_.density_diffusion == DensityDiffusion::fourtakas;
+#pragma omp parallel for schedule(static)
+  for (long i = 0; i < n; ++i) {
+    const auto k = static_cast<std::size_t>(i);
+    const double rho = w.rho[k];
+    const double p = eos_.pressure(rho);
+    w.p[k] = p;
+    w.c[k] = eos_.sound_speed(rho);
+    w.p_rho2[k] = p / (rho * rho);
+    if (fourtakas)
+      w.rho_h[k] = hydrostatic_density(w.x[k]);
+  }
+}
+
+template <int dim>
+RateStatistics WaterModel<dim>::compute_rates(WaterPhase<dim>& w, const CellGrid<dim>& grid,
+                                              const CellList<dim>& water_cells,
+                                              const WallPhase<dim>* walls,
+                                              const CellList<dim>* wall_cells,
+                                              const WendlandC2<dim>& kernel) const {
+  const long n = static_cast<long>(w.size());
+  const double h = kernel.h();
+  const double eta2 = 0.01 * h * h;
+  const double support2 = kernel.support2();
+  const double alpha = params_.artificial_viscosity;
+  const double nu4 = 4.0 * params_.dynamic_viscosity / params_.reference_density;
+  const bool diffusion = params_.density_diffusion != DensityDiffusion::none && params_.delta > 0;
+  const bool fourtakas = params_.density_diffusion == DensityDiffusion::fourtakas;
+  const double ddt = 2.0 * params_.delta * h * params_.sound_speed;
+
+  const Vec<dim>* x = w.x.data();
+  const Vec<dim>* v = w.v.data();
+  const double* m = w.m.data();
+  const double* rho = w.rho.data();
+  const double* prho2 = w.p_rho2.data();
+  const double* c = w.c.data();
+  const double* rho_h = w.rho_h.data();
+
+  const bool kgc = params_.gradient_correction;
+  if (kgc)
+    compute_gradient_correction(w, grid, water_cells, walls, wall_cells, kernel);
+  const Mat<dim>* L = w.L.data();
+
+  RateStatistics stats;
+#pragma omp parallel
+  {
+    RateStatistics local;
+#pragma omp for schedule(static) nowait
+    for (long ia = 0; ia < n; ++ia) {
+      const auto a = static_cast<std::size_t>(ia);
+      const Vec<dim> xa = x[a];
+      const Vec<dim> va = v[a];
+      const double rhoa = rho[a];
+      const double pa = prho2[a];
+      const double ca = c[a];
+      const double rha = fourtakas ? rhoa - rho_h[a] : rhoa;
+      const Mat<dim> La = kgc ? L[a] : Mat<dim>::Identity();
+      Vec<dim> acc = Vec<dim>::Zero();
+      double drho = 0.0;
+
+      for_each_neighbour(
+          grid, water_cells, xa, support2, [&](int jb, const Vec<dim>& xab, double r2) {
+            const auto b = static_cast<std::size_t>(jb);
+            if (b == a)
+              return;
+            const double f = kernel.f(std::sqrt(r2));
+            const Vec<dim> vab = va - v[b];
+            const double vx = vab.dot(xab);
+            const double inv_r2e = 1.0 / (r2 + eta2);
+            const double mb = m[b];
+            const double rhob = rho[b];
+            drho += mb * vx * f;
+            if (diffusion) {
+              const double rhb = fourtakas ? rhob - rho_h[b] : rhob;
+              drho += ddt * (mb / rhob) * (rha - rhb) * f * r2 * inv_r2e;
+            }
+            double pi = 0.0;
+            if (vx < 0.0) {
+              const double mu = h * vx * inv_r2e;
+              pi = -alpha * (ca + c[b]) * mu / (rhoa + rhob);
+            }
+            const double lam = nu4 * r2 * f * inv_r2e / (rhoa + rhob);
+            if (kgc)
+              acc += mb * (lam * vab - (pi * f) * xab - (pa * La + prho2[b] * L[b]) * (f * xab));
+            else
+              acc += mb * (lam * vab - (pa + prho2[b] + pi) * f * xab);
+          });
+
+      if (walls != nullptr) {
+        const WallPhase<dim>& wl = *walls;
+        for_each_neighbour(
+            grid, *wall_cells, xa, support2, [&](int jw, const Vec<dim>& xab, double r2) {
+              const auto b = static_cast<std::size_t>(jw);
+              const double f = kernel.f(std::sqrt(r2));
+              const double mb = wl.m[b];
+              const double rhob = wl.rho[b];
+              // continuity with the wall's own velocity
+              drho += mb * (va - wl.v_wall[b]).dot(xab) * f;
+              const Vec<dim> vab = va - wl.v_visc[b];
+              const double vx = vab.dot(xab);
+              const double inv_r2e = 1.0 / (r2 + eta2);
+              double pi = 0.0;
+              if (vx < 0.0) {
+                const double mu = h * vx * inv_r2e;
+                pi = -alpha * (ca + wl.c[b]) * mu / (rhoa + rhob);
+              }
+              const double lam = nu4 * r2 * f * inv_r2e / (rhoa + rhob);
+              if (kgc)
+                acc += mb * (lam * vab - (pi * f) * xab - ((pa + wl.p_rho2[b]) * f) * (La * xab));
+              else
+                acc += mb * (lam * vab - (pa + wl.p_rho2[b] + pi) * f * xab);
+            });
+      }
+
+      acc += gravity_;
+      w.a[a] = acc;
+      w.drho[a] = drho;
+
+      const double signal = ca + va.norm();
+      if (signal > local.max_signal_speed) {
+        local.max_signal_speed = signal;
+        local.max_signal_particle = static_cast<int>(a);
+      }
+      const double an = acc.norm();
+      if (an > local.max_acceleration) {
+        local.max_acceleration = an;
+        local.max_acceleration_particle = static_cast<int>(a);
+      }
+    }
+#pragma omp critical
+    stats.merge(local);
+  }
+  return stats;
+}
+
+template <int dim>
+void WaterModel<dim>::compute_gradient_correction(WaterPhase<dim>& w, const CellGrid<dim>& grid,
+                                                  const CellList<dim>& water_cells,
+                                                  const WallPhase<dim>* walls,
+                                                  const CellList<dim>* wall_cells,
+                                                  const WendlandC2<dim>& kernel) const {
+  const long n = static_cast<long>(w.size());
+#pragma omp parallel for schedule(static)
+  for (long ia = 0; ia < n; ++ia) {
+    const auto a = static_cast<std::size_t>(ia);
+    Mat<dim> m = Mat<dim>::Zero();
+    // M_a = sum_b V_b x_ba (x) grad_a W_ab = -sum_b V_b F x_ab x_ab^T
+    for_each_neighbour(grid, water_cells, w.x[a], kernel.support2(),
+                       [&](int jb, const Vec<dim>& xab, double r2) {
+                         const auto b = static_cast<std::size_t>(jb);
+                         const double f = kernel.f(std::sqrt(r2));
+                         m -= (w.m[b] / w.rho[b] * f) * (xab * xab.transpose());
+                       });
+    if (walls != nullptr)
+      for_each_neighbour(grid, *wall_cells, w.x[a], kernel.support2(),
+                         [&](int jw, const Vec<dim>& xab, double r2) {
+                           const double f = kernel.f(std::sqrt(r2));
+                           m -= (walls->volume[static_cast<std::size_t>(jw)] * f) *
+                                (xab * xab.transpose());
+                         });
+    // Near a free surface M loses rank; keep the plain gradient where it is ill-conditioned.
+    const double det = m.determinant();
+    w.L[a] = det > 0.25 ? Mat<dim>(m.inverse()) : Mat<dim>::Identity();
+  }
+}
+
+template <int dim>
+void WaterModel<dim>::shepard_filter(WaterPhase<dim>& w, const CellGrid<dim>& grid,
+                                     const CellList<dim>& water_cells,
+                                     const WendlandC2<dim>& kernel) const {
+  const long n = static_cast<long>(w.size());
+  std::vector<double> filtered(w.size());
+#pragma omp parallel for schedule(static)
+  for (long ia = 0; ia < n; ++ia) {
+    const auto a = static_cast<std::size_t>(ia);
+    double num = 0.0, den = 0.0;
+    for_each_neighbour(grid, water_cells, w.x[a], kernel.support2(),
+                       [&](int jb, const Vec<dim>&, double r2) {
+                         const auto b = static_cast<std::size_t>(jb);
+                         const double wab = kernel.w(std::sqrt(r2));
+                         num += w.m[b] * wab;
+                         den += w.m[b] / w.rho[b] * wab;
+                       });
+    filtered[a] = den > 0 ? num / den : w.rho[a];
+  }
+#pragma omp parallel for schedule(static)
+  for (long ia = 0; ia < n; ++ia) {
+    const auto a = static_cast<std::size_t>(ia);
+    w.rho_half[a] += filtered[a] - w.rho[a];
+    w.rho[a] = filtered[a];
+  }
+}
+
+template class WaterModel<2>;
+template class WaterModel<3>;
+
+} // namespace caisson::sph

@@ -1,0 +1,184 @@
+#pragma once
+/// @file
+/// Weakly compressible water (the seed paper's eqs 12, 17, 19 with n = 1, and 23-25).
+///
+///  continuity (17) + delta-SPH (24-25):
+///    drho_a/dt = sum_b m_b v_ab . grad_a W_ab
+///              + delta h c_f sum_b (m_b/rho_b) Psi_ab . grad_a W_ab,
+///    Psi_ab = 2 (rho_a - rho_b) x_ab / (|x_ab|^2 + eta^2)           (Molteni & Colagrossi 2009)
+///  or, by default, with the hydrostatic part of the density removed from Psi (Fourtakas et al.
+///  2019, as DualSPHysics 5): rho_a - rho_b -> (rho_a - rho_a^H) - (rho_b - rho_b^H).  The plain
+///  form of the paper diffuses the hydrostatic density gradient itself, which for the caisson's
+///  c_f = 30 m/s (37% compression at 108 m depth) drives a spurious flow; the choice is the
+///  parameter Water/density_diffusion, "molteni_colagrossi" is the paper's eq 25.
+///  momentum (19, n = 1):
+///    dv_a/dt = -sum_b m_b (p_a/rho_a^2 + p_b/rho_b^2 + Pi_ab) grad_a W_ab
+///              + sum_b m_b 4 nu (x_ab . grad_a W_ab) / ((rho_a + rho_b)(r^2 + eta^2)) v_ab + g
+///  Pi_ab: Monaghan's artificial viscosity, -alpha cbar mu_ab / rhobar for v_ab . x_ab < 0,
+///  mu_ab = h v_ab . x_ab / (r^2 + eta^2).  The laminar term is the Morris (1997) / Lo & Shao
+///  (2002) discretisation of the Newtonian stress (eqs 10-11) for nearly incompressible flow; it
+///  needs no second pass over the neighbours to build velocity gradients first.
+///  Tait equation of state (12): p = B ((rho/rho0)^gamma - 1), B = rho0 c_f^2 / gamma.
+///
+/// Walls are dummy particles (sph/boundary/walls.h) whose pressure and density were
+/// extrapolated from the water (Adami et al. 2012); they enter the pressure, viscous and
+/// continuity sums, not the density diffusion.
+
+#include <string>
+#include <vector>
+
+#include "common/parameters.h"
+#include "sph/core/kernel.h"
+#include "sph/core/neighbour_search.h"
+#include "sph/core/particles.h"
+
+namespace caisson::sph {
+
+template <int dim>
+struct WallPhase;
+
+/// Which density-diffusion term the continuity equation carries.
+enum class DensityDiffusion { none, molteni_colagrossi, fourtakas };
+
+/// Parameters of the water phase (section "Water").
+struct WaterParameters {
+  double reference_density = 1000.0;  ///< rho_f0 [kg/m^3]
+  double sound_speed = 30.0;          ///< c_f, numerical speed of sound at rho0 [m/s]
+  double gamma = 7.0;                 ///< Tait exponent [-]
+  double dynamic_viscosity = 1e-3;    ///< mu [Pa s]
+  double artificial_viscosity = 0.02; ///< Monaghan alpha [-]
+  DensityDiffusion density_diffusion = DensityDiffusion::fourtakas;
+  double delta = 0.1;       ///< delta-SPH coefficient delta_f [-]
+  int shepard_interval = 0; ///< Shepard re-initialisation every N steps (0 = never)
+  /// Kernel gradient correction of the pressure term (Bonet & Lok 1999): grad W -> L_a grad W,
+  /// L_a = (sum_b V_b x_ba (x) grad_a W_ab)^-1, in the antisymmetric form
+  /// -sum_b m_b (p_a/rho_a^2 L_a + p_b/rho_b^2 L_b) grad_a W_ab (linear momentum is conserved).
+  bool gradient_correction = false;
+
+  void declare(ParameterVisitor& v);
+  /// Re-checks the ranges (for structs filled in code); throws InputError.
+  void check() const;
+};
+
+/// The Tait equation of state, eq 12.
+class TaitEquationOfState {
+public:
+  TaitEquationOfState() = default;
+  TaitEquationOfState(double rho0, double c0, double gamma);
+
+  /// p(rho) [Pa].
+  double pressure(double rho) const {
+    const double r = rho * inv_rho0_;
+    return b_ * (power(r) - 1.0);
+  }
+  /// rho(p), the inverse (p > -B) [kg/m^3].
+  double density(double p) const;
+  /// Speed of sound c(rho) = c0 (rho/rho0)^((gamma-1)/2) [m/s].
+  double sound_speed(double rho) const;
+
+  double b() const { return b_; }
+  double rho0() const { return rho0_; }
+  double c0() const { return c0_; }
+  double gamma() const { return gamma_; }
+
+private:
+  double power(double r) const {
+    if (gamma7_) {
+      const double r2 = r * r;
+      return r2 * r2 * r2 * r;
+    }
+    return std::pow(r, gamma_);
+  }
+  double rho0_ = 1000, inv_rho0_ = 1e-3, c0_ = 30, gamma_ = 7, b_ = 0;
+  bool gamma7_ = true;
+};
+
+/// The water particles: the common arrays plus pressure and the per-step scratch arrays.
+template <int dim>
+struct WaterPhase : ParticleArrays<dim> {
+  std::vector<double> p;      ///< pressure [Pa] (from the EOS at the integer level)
+  std::vector<double> c;      ///< speed of sound [m/s] (scratch)
+  std::vector<double> p_rho2; ///< p / rho^2 (scratch)
+  std::vector<double> rho_h;  ///< hydrostatic density for the density diffusion (scratch)
+  std::vector<Mat<dim>> L;    ///< kernel gradient correction matrix (scratch, only if used)
+
+  template <class F>
+  void for_each_array(F&& f) {
+    ParticleArrays<dim>::for_each_array(f);
+    f("pressure", p, kOutput);
+    f("sound_speed", c, kScratch);
+    f("p_over_rho2", p_rho2, kScratch);
+    f("hydrostatic_density", rho_h, kScratch);
+    f("gradient_correction", L, kScratch);
+  }
+  /// Sizes the per-particle arrays that are not part of ParticleArrays::push_back.
+  void resize_fields() {
+    const std::size_t n = this->size();
+    p.resize(n, 0.0);
+    c.resize(n, 0.0);
+    p_rho2.resize(n, 0.0);
+    rho_h.resize(n, 0.0);
+    L.resize(n, Mat<dim>::Identity());
+  }
+};
+
+/// What a rate evaluation reports for the time-step criteria.
+struct RateStatistics {
+  double max_signal_speed = 0.0; ///< max_a (c_a + |v_a|) [m/s]
+  int max_signal_particle = -1;
+  double max_acceleration = 0.0; ///< max_a |a_a| [m/s^2]
+  int max_acceleration_particle = -1;
+  void merge(const RateStatistics& o);
+};
+
+/// The water model: parameters, equation of state, gravity and the density-diffusion
+/// reference level.
+template <int dim>
+class WaterModel {
+public:
+  WaterModel(const WaterParameters& params, const Vec<dim>& gravity, double reference_level);
+
+  const WaterParameters& parameters() const { return params_; }
+  const TaitEquationOfState& eos() const { return eos_; }
+  const Vec<dim>& gravity() const { return gravity_; }
+
+  /// Hydrostatic pressure at x below the reference level, for the weakly compressible water of
+  /// this equation of state (dp/dz = rho(p) g integrated exactly):
+  ///   p = B [ (1 + (gamma-1)/gamma rho0 g d / B)^(gamma/(gamma-1)) - 1 ],  d = depth >= 0,
+  /// which tends to rho0 g d for rho0 g d << B (0.5% above it at the bottom of a column with
+  /// c_f = 10 sqrt(g H); 23% above it at 108 m depth with c_f = 30 m/s).
+  double hydrostatic_pressure(const Vec<dim>& x) const;
+  /// The density of that hydrostatic state, rho0 (1 + (gamma-1)/gamma rho0 g d / B)^(1/(gamma-1)).
+  double hydrostatic_density(const Vec<dim>& x) const;
+  /// Depth of x below the reference level along g (0 above it).
+  double depth(const Vec<dim>& x) const;
+
+  /// Pressure, speed of sound, p/rho^2 and (if used) the hydrostatic density of every particle.
+  void update_pressure(WaterPhase<dim>& w) const;
+
+  /// Density rate and acceleration of every water particle from its water neighbours and the
+  /// wall dummies (`walls` may be null).  Writes w.drho and w.a (gravity included).
+  RateStatistics compute_rates(WaterPhase<dim>& w, const CellGrid<dim>& grid,
+                               const CellList<dim>& water_cells, const WallPhase<dim>* walls,
+                               const CellList<dim>* wall_cells,
+                               const WendlandC2<dim>& kernel) const;
+
+  /// Shepard re-initialisation of the density, eq 23 (water neighbours only); shifts the
+  /// half-level density by the same amount.
+  void shepard_filter(WaterPhase<dim>& w, const CellGrid<dim>& grid,
+                      const CellList<dim>& water_cells, const WendlandC2<dim>& kernel) const;
+
+private:
+  void compute_gradient_correction(WaterPhase<dim>& w, const CellGrid<dim>& grid,
+                                   const CellList<dim>& water_cells, const WallPhase<dim>* walls,
+                                   const CellList<dim>* wall_cells,
+                                   const WendlandC2<dim>& kernel) const;
+
+  WaterParameters params_;
+  TaitEquationOfState eos_;
+  Vec<dim> gravity_;
+  double g_norm_;
+  double reference_level_;
+};
+
+} // namespace caisson::sph

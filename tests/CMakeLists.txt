@@ -1,0 +1,35 @@
+# Catch2 (v2) unit tests, mirrored on the libraries, and validation scenes run through ctest.
+#
+# Each test folder is one executable; a new test file in a folder is picked up automatically.
+# Labels: "unit" for the Catch2 cases, "validation" for scene runs (tests/scenes/), "stability"
+# for the stiff and extreme cases.
+include(Catch)
+
+add_library(caisson_catch_main OBJECT main.cc)
+target_link_libraries(caisson_catch_main PUBLIC Catch2::Catch2)
+
+function(caisson_add_test_executable name folder)
+  cmake_parse_arguments(ARG "OWN_MAIN" "" "LIBRARIES" ${ARGN})
+  file(GLOB_RECURSE sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${folder}/*.cc)
+  if(NOT sources)
+    return()
+  endif()
+  if(ARG_OWN_MAIN)
+    add_executable(${name} ${sources})
+  else()
+    add_executable(${name} ${sources} $<TARGET_OBJECTS:caisson_catch_main>)
+  endif()
+  target_link_libraries(${name} PRIVATE Catch2::Catch2 caisson_warnings ${ARG_LIBRARIES})
+  target_compile_definitions(${name} PRIVATE
+    CAISSON_SOURCE_DIR="${PROJECT_SOURCE_DIR}" CAISSON_BINARY_DIR="${PROJECT_BINARY_DIR}")
+  catch_discover_tests(${name} TEST_PREFIX "${name}:" PROPERTIES LABELS unit
+                       DISCOVERY_TIMEOUT 60)
+endfunction()
+
+caisson_add_test_executable(test_common common LIBRARIES caisson_common)
+caisson_add_test_executable(test_sph sph LIBRARIES caisson_sph)
+caisson_add_test_executable(test_fem fem OWN_MAIN LIBRARIES caisson_fem)
+caisson_add_test_executable(test_coupling coupling OWN_MAIN LIBRARIES caisson_coupling)
+
+# Validation scenes and command-line checks (each adds its own ctest entries with labels).
+add_subdirectory(scenes)

@@ -1,0 +1,89 @@
+# Validation scenes (label "validation"), bad-input messages (label "input") and stability
+# cases (label "stability"), all through the caisson-sim executable.  Scenes run at a coarse
+# resolution so that the whole suite stays well inside its time budget.
+set(CAISSON_PYTHON /usr/bin/python3)
+set(CAISSON_SCENES ${PROJECT_SOURCE_DIR}/apps/scenes)
+set(CAISSON_CHECK ${CMAKE_CURRENT_SOURCE_DIR}/check_run.py)
+set(CAISSON_EXPECT_FAILURE ${CMAKE_CURRENT_SOURCE_DIR}/expect_failure.py)
+set(CAISSON_TEST_OUT ${PROJECT_BINARY_DIR}/test-runs)
+
+# caisson_scene_test(NAME SCENE [SET k=v...] [CHECK args...] [LABELS l...] [TIMEOUT s])
+# Runs SCENE with the --set overrides into test-runs/NAME, then checks the run with
+# check_run.py and the CHECK arguments (--expect 'errors.x < bound', --columns, --png).
+function(caisson_scene_test name scene)
+  cmake_parse_arguments(ARG "" "TIMEOUT" "SET;CHECK;LABELS" ${ARGN})
+  set(sets)
+  foreach(s ${ARG_SET})
+    list(APPEND sets --set ${s})
+  endforeach()
+  if(NOT ARG_TIMEOUT)
+    set(ARG_TIMEOUT 600)
+  endif()
+  if(NOT ARG_LABELS)
+    set(ARG_LABELS validation)
+  endif()
+  add_test(NAME ${name}:run
+           COMMAND $<TARGET_FILE:caisson-sim> ${CAISSON_SCENES}/${scene} --output
+                   ${CAISSON_TEST_OUT}/${name} ${sets})
+  add_test(NAME ${name}:check
+           COMMAND ${CAISSON_PYTHON} ${CAISSON_CHECK} ${CAISSON_TEST_OUT}/${name} ${ARG_CHECK})
+  set_tests_properties(${name}:run PROPERTIES FIXTURES_SETUP ${name} LABELS "${ARG_LABELS}"
+                                              TIMEOUT ${ARG_TIMEOUT})
+  set_tests_properties(${name}:check PROPERTIES FIXTURES_REQUIRED ${name}
+                                                LABELS "${ARG_LABELS}")
+endfunction()
+
+# caisson_input_test(NAME CODE TEXT args...): caisson-sim args... must exit with CODE and print
+# TEXT (the exact message a user sees).
+function(caisson_input_test name code text)
+  add_test(NAME ${name}
+           COMMAND ${CAISSON_PYTHON} ${CAISSON_EXPECT_FAILURE} ${code} ${text} --
+                   $<TARGET_FILE:caisson-sim> ${ARGN})
+  set_tests_properties(${name} PROPERTIES LABELS input TIMEOUT 120)
+endfunction()
+
+# ---- water --------------------------------------------------------------------------------
+# Hydrostatic column, 20 x 20 particles: reference rho g (H - y), bound 2% (issue: default
+# resolution; the coarse run measures 0.7%).
+caisson_scene_test(hydrostatic hydrostatic.prm
+  SET Hydrostatic/dx=0.05 Output/particle_interval=1.0
+  CHECK --expect "errors.pressure_rel_l2 < 0.02"
+        --columns kinetic_energy,pressure_error --png hydrostatic_pressure.png)
+
+# Dam break at a/20 (800 particles): surge front against Martin & Moyce (1952), bound 5%.
+caisson_scene_test(dam_break dam_break.prm
+  SET DamBreak/dx=0.0028575
+  CHECK --expect "errors.front_rel_l2 < 0.05" --columns front_x,column_height
+        --png dam_break_front.png)
+
+# ---- bad input ----------------------------------------------------------------------------
+set(HS ${CAISSON_SCENES}/hydrostatic.prm)
+caisson_input_test(input:negative_density 2
+  "Parameter 'Water/reference_density' = -1000 is out of the allowed range (0, inf) [kg/m^3]."
+  ${HS} --set Water/reference_density=-1000 --output ${CAISSON_TEST_OUT}/bad)
+caisson_input_test(input:smoothing_ratio 2
+  "Parameter 'Kernel/smoothing_ratio' = 5 is out of the allowed range [1, 3]."
+  ${HS} --set Kernel/smoothing_ratio=5 --output ${CAISSON_TEST_OUT}/bad)
+caisson_input_test(input:unknown_key 2
+  "Unknown parameter 'Water/densty' (line 6 of unknown_key.prm) for scene type 'hydrostatic'"
+  ${CMAKE_CURRENT_SOURCE_DIR}/data/unknown_key.prm --output ${CAISSON_TEST_OUT}/bad)
+caisson_input_test(input:unknown_set 2
+  "Unknown parameter 'Water/densty' given with --set"
+  ${HS} --set Water/densty=1 --output ${CAISSON_TEST_OUT}/bad)
+caisson_input_test(input:missing_file 2 "Scene file 'no_such_scene.prm' not found."
+  no_such_scene.prm)
+caisson_input_test(input:not_a_number 2
+  "Parameter 'Hydrostatic/dx' = 'abc' is not a real number; allowed range (0, inf) [m]."
+  ${HS} --set Hydrostatic/dx=abc --output ${CAISSON_TEST_OUT}/bad)
+caisson_input_test(input:fixed_dt 2
+  "The fixed time step Time/fixed_dt = 0.01 s exceeds the stable limit"
+  ${HS} --set Time/fixed_dt=0.01 --output ${CAISSON_TEST_OUT}/bad)
+caisson_input_test(input:scene_type 2 "Parameter 'Scene/type' = 'nope' is not one of:"
+  ${HS} --set Scene/type=nope --output ${CAISSON_TEST_OUT}/bad)
+
+# ---- stability: a run that goes unstable stops with a message naming the cause -------------
+# c_f = 0.3 m/s is far below the flow speed: the water is crushed against the back wall.
+caisson_input_test(stability:dam_break_low_sound_speed 3 "density ratio rho/rho0"
+  ${CAISSON_SCENES}/dam_break.prm --set Water/sound_speed=0.3 --set DamBreak/dx=0.0028575
+  --output ${CAISSON_TEST_OUT}/unstable)
+set_tests_properties(stability:dam_break_low_sound_speed PROPERTIES LABELS stability)

@@ -1,0 +1,181 @@
+// Water: equation of state, conservation of the pair loops, independence of the thread count,
+// the time-step criteria and the leapfrog integrator.
+#include <catch2/catch.hpp>
+
+#include <omp.h>
+
+#include <cmath>
+#include <random>
+
+#include "common/error.h"
+#include "sph/core/lattice.h"
+#include "sph/solver/system.h"
+
+using namespace caisson;
+using namespace caisson::sph;
+
+TEST_CASE("Tait equation of state", "[sph][water][eos]") {
+  const TaitEquationOfState eos(1000.0, 30.0, 7.0);
+  CHECK(eos.b() == Approx(1000.0 * 900.0 / 7.0));
+  CHECK(eos.pressure(1000.0) == 0.0);
+  for (double p : {-5e4, 0.0, 1e3, 1.06e6}) // 1.06 MPa: hydrostatic at 108 m
+    CHECK(eos.pressure(eos.density(p)) == Approx(p).margin(1e-6));
+  // c^2 = dp/drho (central difference, error O(e^2) << 1e-7)
+  for (double rho : {990.0, 1000.0, 1370.0}) {
+    const double e = 1e-4;
+    const double dpdrho = (eos.pressure(rho + e) - eos.pressure(rho - e)) / (2 * e);
+    CHECK(eos.sound_speed(rho) * eos.sound_speed(rho) == Approx(dpdrho).epsilon(1e-7));
+  }
+  // a gamma other than 7 takes the general power
+  const TaitEquationOfState eos5(1000.0, 30.0, 5.0);
+  CHECK(eos5.pressure(1010.0) == Approx(1000.0 * 900.0 / 5.0 * (std::pow(1.01, 5) - 1)));
+}
+
+TEST_CASE("Weakly compressible hydrostatic state satisfies dp/dz = -rho g", "[sph][water]") {
+  WaterParameters wp;
+  wp.sound_speed = 30.0;
+  const WaterModel<2> model(wp, Vec<2>(0, -9.81), 108.0);
+  for (double y : {0.0, 50.0, 100.0}) {
+    const double e = 1e-3;
+    const double dpdy = (model.hydrostatic_pressure(Vec<2>(0, y + e)) -
+                         model.hydrostatic_pressure(Vec<2>(0, y - e))) /
+                        (2 * e);
+    CHECK(dpdy == Approx(-model.hydrostatic_density(Vec<2>(0, y)) * 9.81).epsilon(1e-7));
+    CHECK(model.eos().pressure(model.hydrostatic_density(Vec<2>(0, y))) ==
+          Approx(model.hydrostatic_pressure(Vec<2>(0, y))).epsilon(1e-12));
+  }
+  // At 108 m with c_f = 30 m/s: rho/rho0 = 1.416 (validation.md notes 1.37 for the linear
+  // pressure rho0 g d; the exact compressible column is denser).
+  CHECK(model.hydrostatic_density(Vec<2>(0, 0)) / 1000.0 == Approx(1.416).epsilon(1e-3));
+  CHECK(model.hydrostatic_pressure(Vec<2>(0, 200.0)) == 0.0);
+}
+
+namespace {
+
+/// A random cloud of water particles (no walls), at random velocities and densities.
+std::unique_ptr<ParticleSystem<2>> random_water(const WaterParameters& wp, unsigned seed,
+                                                double gravity = 0.0) {
+  const double dx = 0.01;
+  KernelParameters kp;
+  TimeSteppingParameters tp;
+  auto sys = std::make_unique<ParticleSystem<2>>(dx, kp, tp, Vec<2>(0, -gravity));
+  sys->water_model = std::make_unique<WaterModel<2>>(wp, sys->gravity(), 0.2);
+  sys->water = std::make_unique<WaterPhase<2>>();
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> jitter(-0.3 * dx, 0.3 * dx), dv(-0.5, 0.5),
+      drho(990, 1010);
+  std::int64_t id = 0;
+  for (const auto& p : lattice_in_box<2>(Vec<2>(0, 0), Vec<2>(0.3, 0.2), dx)) {
+    const double rho = drho(rng);
+    sys->water->push_back(p + Vec<2>(jitter(rng), jitter(rng)), rho * dx * dx, rho, id++);
+    sys->water->v.back() = sys->water->v_half.back() = Vec<2>(dv(rng), dv(rng));
+  }
+  sys->initialise();
+  return sys;
+}
+
+} // namespace
+
+TEST_CASE("Water pair forces sum to zero (momentum conservation)", "[sph][water][conservation]") {
+  for (bool kgc : {false, true}) {
+    WaterParameters wp;
+    wp.artificial_viscosity = 0.1;
+    wp.dynamic_viscosity = 0.1; // large, so the laminar term matters in the sum
+    wp.gradient_correction = kgc;
+    auto sys = random_water(wp, 7);
+    const auto& w = *sys->water;
+    Vec<2> total = Vec<2>::Zero();
+    double scale = 0;
+    for (std::size_t i = 0; i < w.size(); ++i) {
+      total += w.m[i] * w.a[i];
+      scale += w.m[i] * w.a[i].norm();
+    }
+    INFO("gradient correction " << kgc);
+    // Each pair contributes +F and -F: round-off only (1e-13 of the sum of magnitudes).
+    CHECK(total.norm() < 1e-13 * scale);
+    // The density rates conserve mass in the sense sum_a (m_a/rho_a) drho_a = 0 only for the
+    // diffusion term; the continuity term does not conserve that sum, so it is not tested.
+  }
+}
+
+TEST_CASE("Rates do not depend on the thread count", "[sph][water][threads]") {
+  WaterParameters wp;
+  wp.gradient_correction = true;
+  const int max_threads = omp_get_max_threads();
+  omp_set_num_threads(1);
+  auto one = random_water(wp, 3, 9.81);
+  for (int s = 0; s < 5; ++s) {
+    one->update_neighbours();
+    one->compute_rates();
+    one->integrate(one->choose_time_step().dt);
+  }
+  omp_set_num_threads(std::max(2, max_threads));
+  auto two = random_water(wp, 3, 9.81);
+  for (int s = 0; s < 5; ++s) {
+    two->update_neighbours();
+    two->compute_rates();
+    two->integrate(two->choose_time_step().dt);
+  }
+  omp_set_num_threads(max_threads);
+  // The pair loops gather in a fixed order per particle: results are bit-identical.
+  REQUIRE(one->water->size() == two->water->size());
+  for (std::size_t i = 0; i < one->water->size(); ++i) {
+    REQUIRE(one->water->x[i] == two->water->x[i]);
+    REQUIRE(one->water->rho[i] == two->water->rho[i]);
+  }
+}
+
+TEST_CASE("A fixed time step above the acoustic limit is refused", "[sph][time]") {
+  WaterParameters wp;
+  wp.sound_speed = 30;
+  const double dx = 0.01;
+  KernelParameters kp;
+  TimeSteppingParameters tp;
+  tp.fixed_dt = 1e-3; // limit: 0.25 * 1.3 dx / 30 = 1.1e-4 s
+  ParticleSystem<2> sys(dx, kp, tp, Vec<2>(0, -9.81));
+  sys.water_model = std::make_unique<WaterModel<2>>(wp, sys.gravity(), 0.1);
+  sys.water = std::make_unique<WaterPhase<2>>();
+  std::int64_t id = 0;
+  for (const auto& p : lattice_in_box<2>(Vec<2>(0, 0), Vec<2>(0.1, 0.1), dx))
+    sys.water->push_back(p, 1000 * dx * dx, 1000, id++);
+  CHECK_THROWS_AS(sys.initialise(), InputError);
+  try {
+    sys.initialise();
+  } catch (const InputError& e) {
+    const std::string msg = e.what();
+    CHECK_THAT(msg, Catch::Contains("Time/fixed_dt = 0.001 s exceeds the stable limit"));
+    CHECK_THAT(msg, Catch::Contains("'acoustic' criterion"));
+    CHECK_THAT(msg, Catch::Contains("water particle"));
+  }
+}
+
+TEST_CASE("Time-step choice takes the smallest limit and names it", "[sph][time]") {
+  TimeSteppingParameters tp;
+  const auto describe = [](const TimeStepLimit&) { return std::string("p"); };
+  auto c =
+      choose_time_step(tp, {{"acoustic", 2e-4, "water", 1}, {"force", 1e-4, "water", 2}}, describe);
+  CHECK(c.dt == 1e-4);
+  CHECK(c.criterion == "force");
+  tp.min_dt = 1e-3;
+  CHECK_THROWS_WITH(choose_time_step(tp, {{"acoustic", 2e-4, "water", 1}}, describe),
+                    Catch::Contains("limited by the 'acoustic' criterion at p"));
+}
+
+TEST_CASE("Leapfrog integrates free fall exactly", "[sph][time]") {
+  // Constant acceleration: the leapfrog is exact for positions at integer levels.
+  ParticleArrays<2> p;
+  p.push_back(Vec<2>(0, 0), 1.0, 1000.0, 0);
+  p.v[0] = p.v_half[0] = Vec<2>(1.0, 0.0);
+  const Vec<2> g(0, -9.81);
+  double t = 0, dt_prev = 0;
+  for (int s = 0; s < 100; ++s) {
+    p.a[0] = g;
+    const double dt = 1e-3 * (1 + 0.5 * std::sin(s)); // variable step
+    leapfrog_update(p, dt_prev, dt);
+    t += dt;
+    dt_prev = dt;
+  }
+  CHECK(p.x[0][0] == Approx(t).epsilon(1e-12));
+  CHECK(p.x[0][1] == Approx(-0.5 * 9.81 * t * t).epsilon(1e-10));
+  CHECK(p.v[0][1] == Approx(-9.81 * t).epsilon(1e-10));
+}
