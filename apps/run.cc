@@ -52,6 +52,10 @@ Json particle_counts(sph::ParticleSystem<2>* sys, long& moving) {
     j["water"] = static_cast<long>(sys->water->size());
     moving += static_cast<long>(sys->water->size());
   }
+  if (sys->soil) {
+    j["soil"] = static_cast<long>(sys->soil->size());
+    moving += static_cast<long>(sys->soil->size());
+  }
   if (sys->walls)
     j["walls"] = static_cast<long>(sys->walls->size());
   return j;

@@ -1,4 +1,7 @@
 /// The registry of scene types.
+#include <functional>
+#include <utility>
+
 #include "apps/scene.h"
 #include "common/error.h"
 
@@ -6,20 +9,37 @@ namespace caisson::app {
 
 std::unique_ptr<Scene> make_hydrostatic_scene();
 std::unique_ptr<Scene> make_dam_break_scene();
+std::unique_ptr<Scene> make_geostatic_scene();
+std::unique_ptr<Scene> make_column_collapse_scene();
+std::unique_ptr<Scene> make_cantilever_scene();
+
+namespace {
+using Factory = std::unique_ptr<Scene> (*)();
+const std::vector<std::pair<std::string, Factory>>& registry() {
+  static const std::vector<std::pair<std::string, Factory>> r = {
+      {"hydrostatic", make_hydrostatic_scene},
+      {"dam_break", make_dam_break_scene},
+      {"geostatic", make_geostatic_scene},
+      {"column_collapse", make_column_collapse_scene},
+      {"cantilever", make_cantilever_scene},
+  };
+  return r;
+}
+} // namespace
 
 std::vector<std::string> scene_types() {
-  return {"hydrostatic", "dam_break"};
+  std::vector<std::string> names;
+  for (const auto& [name, factory] : registry())
+    names.push_back(name);
+  return names;
 }
 
 std::unique_ptr<Scene> make_scene(const std::string& type) {
-  if (type == "hydrostatic")
-    return make_hydrostatic_scene();
-  if (type == "dam_break")
-    return make_dam_break_scene();
-  std::string list;
-  for (const auto& t : scene_types())
-    list += (list.empty() ? "" : ", ") + t;
-  throw InputError("Parameter 'Scene/type' = '" + type + "' is not one of: " + list + ".");
+  for (const auto& [name, factory] : registry())
+    if (name == type)
+      return factory();
+  parse_choice("Scene/type", type, scene_types()); // throws the standard message
+  return nullptr;
 }
 
 } // namespace caisson::app

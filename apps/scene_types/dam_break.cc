@@ -55,10 +55,8 @@ public:
     sys.water_model = std::make_unique<sph::WaterModel<2>>(water_, sys.gravity(), height);
     const auto points = sph::lattice_in_box<2>(sph::Vec<2>(0, 0), sph::Vec<2>(a_, height), dx_);
     add_hydrostatic_water(sys, points, dx_);
-    add_walls(sys,
-              sph::tank_walls<2>(sph::Vec<2>(0, 0), sph::Vec<2>(length_ * a_, 1.5 * height), dx_,
-                                 wall_layers(sys)),
-              dx_, sph::WallSlip::no_slip);
+    add_tank_walls(sys, sph::Vec<2>(0, 0), sph::Vec<2>(length_ * a_, 1.5 * height), dx_,
+                   [](const sph::Vec<2>&) { return sph::WallSlip::no_slip; });
     sys.initialise();
   }
 

@@ -54,8 +54,8 @@ public:
         sys.water->rho[i] = sys.water->rho_half[i] = water_.reference_density;
         sys.water->m[i] = water_.reference_density * dx_ * dx_;
       }
-    add_walls(sys, sph::tank_walls<2>(lo, sph::Vec<2>(width_, depth_ * 1.5), dx_, wall_layers(sys)),
-              dx_, sph::WallSlip::no_slip);
+    add_tank_walls(sys, lo, sph::Vec<2>(width_, depth_ * 1.5), dx_,
+                   [](const sph::Vec<2>&) { return sph::WallSlip::no_slip; });
     sys.initialise();
   }
 

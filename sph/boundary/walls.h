@@ -9,7 +9,8 @@
 /// and a velocity for the viscous terms: no-slip  v_w = 2 v_wall - v~_w,  free-slip  v_w = v~_w,
 /// with v~_w = sum_f v_f W_wf / sum_f W_wf.  The continuity equation uses the wall's own
 /// velocity v_wall.  This gives the paper's boundary conditions I (free slip, the symmetry plane)
-/// and II (no slip).
+/// and II (no slip).  The soil's counterpart (extrapolated effective stress and velocity) is in
+/// sph/soil/soil.h.
 
 #include <cstdint>
 #include <vector>
@@ -25,44 +26,66 @@ struct WaterPhase;
 template <int dim>
 class WaterModel;
 
-/// Boundary condition of a wall particle.
-enum class WallSlip : char { no_slip = 0, free_slip = 1 };
+/// Boundary condition of a wall particle.  Water is frictionless on `friction` walls (it sees
+/// them as free-slip); soil slides on them with the Coulomb friction angle
+/// Soil/wall_friction_angle.
+enum class WallSlip : char { no_slip = 0, free_slip = 1, friction = 2 };
 
-/// The dummy particles of the fixed walls.
+/// The dummy particles of the fixed walls.  The fields a phase extrapolates onto the walls are
+/// sized only when the scene has that phase (resize_fields).
 template <int dim>
 struct WallPhase {
+  // ---- geometry and boundary condition ----
   std::vector<Vec<dim>> x;      ///< position [m]
+  std::vector<Vec<dim>> normal; ///< unit wall normal pointing into the domain
   std::vector<Vec<dim>> v_wall; ///< prescribed wall velocity [m/s]
   std::vector<double> volume;   ///< particle volume dx^dim [m^dim]
   std::vector<char> slip;       ///< WallSlip per particle
   std::vector<std::int64_t> id; ///< persistent id
-  // Extrapolated from the water every step (Adami et al. 2012):
+  // ---- extrapolated from the water every step (Adami et al. 2012) ----
   std::vector<double> p;        ///< pressure [Pa]
   std::vector<double> rho;      ///< density [kg/m^3]
   std::vector<double> m;        ///< mass rho * volume [kg]
   std::vector<double> p_rho2;   ///< p / rho^2
   std::vector<double> c;        ///< speed of sound [m/s]
   std::vector<Vec<dim>> v_visc; ///< velocity seen by the viscous terms [m/s]
+  // ---- extrapolated from the soil every step (sph/soil/soil.h) ----
+  std::vector<Tensor3> soil_stress;  ///< effective stress [Pa]
+  std::vector<double> soil_rho;      ///< soil density [kg/m^3]
+  std::vector<Vec<dim>> soil_v;      ///< velocity seen by the soil's strain rate [m/s]
 
   std::size_t size() const { return x.size(); }
 
-  void push_back(const Vec<dim>& pos, double vol, WallSlip s, std::int64_t pid) {
+  /// Adds one wall particle (normal: unit, into the domain).
+  void push_back(const Vec<dim>& pos, const Vec<dim>& n, double vol, WallSlip s,
+                 std::int64_t pid) {
     x.push_back(pos);
+    normal.push_back(n);
     v_wall.push_back(Vec<dim>::Zero());
     volume.push_back(vol);
     slip.push_back(static_cast<char>(s));
     id.push_back(pid);
-    p.push_back(0.0);
-    rho.push_back(0.0);
-    m.push_back(0.0);
-    p_rho2.push_back(0.0);
-    c.push_back(0.0);
-    v_visc.push_back(Vec<dim>::Zero());
+  }
+
+  /// Sizes the extrapolated fields of the phases the scene has.
+  void resize_fields(bool water, bool soil) {
+    const std::size_t n = water ? size() : 0;
+    p.resize(n, 0.0);
+    rho.resize(n, 0.0);
+    m.resize(n, 0.0);
+    p_rho2.resize(n, 0.0);
+    c.resize(n, 0.0);
+    v_visc.resize(n, Vec<dim>::Zero());
+    const std::size_t s = soil ? size() : 0;
+    soil_stress.resize(s, Tensor3::Zero());
+    soil_rho.resize(s, 0.0);
+    soil_v.resize(s, Vec<dim>::Zero());
   }
 
   template <class F>
   void for_each_array(F&& f) {
     f("position", x, kState | kOutput);
+    f("normal", normal, kState | kOutput);
     f("wall_velocity", v_wall, kState);
     f("volume", volume, kState);
     f("slip", slip, kState | kOutput);
@@ -73,6 +96,9 @@ struct WallPhase {
     f("p_over_rho2", p_rho2, kScratch);
     f("sound_speed", c, kScratch);
     f("velocity", v_visc, kOutput);
+    f("soil_stress", soil_stress, kOutput);
+    f("soil_density", soil_rho, kScratch);
+    f("soil_velocity", soil_v, kScratch);
   }
 };
 

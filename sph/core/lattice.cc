@@ -47,11 +47,29 @@ std::vector<Vec<dim>> tank_walls(const Vec<dim>& lower, const Vec<dim>& upper, d
   });
 }
 
+template <int dim>
+std::vector<Vec<dim>> normals_towards_box(const std::vector<Vec<dim>>& points,
+                                          const Vec<dim>& lower, const Vec<dim>& upper) {
+  std::vector<Vec<dim>> out;
+  out.reserve(points.size());
+  for (const auto& p : points) {
+    const Vec<dim> q = p.cwiseMax(lower).cwiseMin(upper);
+    const Vec<dim> d = q - p;
+    const double n = d.norm();
+    out.push_back(n > 0 ? Vec<dim>(d / n) : Vec<dim>::Zero());
+  }
+  return out;
+}
+
 template std::vector<Vec<2>> lattice_in_box(const Vec<2>&, const Vec<2>&, double,
                                             const std::function<bool(const Vec<2>&)>&);
 template std::vector<Vec<3>> lattice_in_box(const Vec<3>&, const Vec<3>&, double,
                                             const std::function<bool(const Vec<3>&)>&);
 template std::vector<Vec<2>> tank_walls(const Vec<2>&, const Vec<2>&, double, int, bool);
 template std::vector<Vec<3>> tank_walls(const Vec<3>&, const Vec<3>&, double, int, bool);
+template std::vector<Vec<2>> normals_towards_box(const std::vector<Vec<2>>&, const Vec<2>&,
+                                                 const Vec<2>&);
+template std::vector<Vec<3>> normals_towards_box(const std::vector<Vec<3>>&, const Vec<3>&,
+                                                 const Vec<3>&);
 
 } // namespace caisson::sph

@@ -25,4 +25,10 @@ template <int dim>
 std::vector<Vec<dim>> tank_walls(const Vec<dim>& lower, const Vec<dim>& upper, double dx,
                                  int layers, bool open_top = true);
 
+/// Unit normals of wall points outside the box [lower, upper], pointing into the box: the
+/// direction from each point to its closest point of the box (diagonal at the corners).
+template <int dim>
+std::vector<Vec<dim>> normals_towards_box(const std::vector<Vec<dim>>& points,
+                                          const Vec<dim>& lower, const Vec<dim>& upper);
+
 } // namespace caisson::sph

@@ -121,6 +121,8 @@ void ParticleOutput<dim>::write(ParticleSystem<dim>& system) {
     write_attribute(file, "step", static_cast<double>(system.step_count()));
     if (system.water)
       write_phase<dim>(file, h5_name, "water", *system.water, xml);
+    if (system.soil)
+      write_phase<dim>(file, h5_name, "soil", *system.soil, xml);
     if (system.walls)
       write_phase<dim>(file, h5_name, "walls", *system.walls, xml);
   }

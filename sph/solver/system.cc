@@ -40,9 +40,22 @@ void ParticleSystem<dim>::initialise() {
     water->resize_fields();
   if (water && !water_model)
     throw std::logic_error("ParticleSystem: a water phase needs a water model");
+  if (soil && !soil_model)
+    throw std::logic_error("ParticleSystem: a soil phase needs a soil model");
+  if (soil) {
+    const bool fresh = soil->stress.size() != soil->size();
+    soil->resize_fields();
+    if (fresh)
+      for (std::size_t k = 0; k < soil->size(); ++k)
+        soil->x0[k] = soil->x[k];
+  }
+  if (walls)
+    walls->resize_fields(water != nullptr, soil != nullptr);
   domain_ = BoundingBox<dim>();
   if (water)
     domain_.extend(bounding_box(water->x));
+  if (soil)
+    domain_.extend(bounding_box(soil->x));
   if (walls) {
     domain_.extend(bounding_box(walls->x));
     // Walls never move: sort them into cell order once.
@@ -76,15 +89,25 @@ void ParticleSystem<dim>::update_neighbours() {
   BoundingBox<dim> box;
   if (water)
     box.extend(bounding_box(water->x));
+  if (soil)
+    box.extend(bounding_box(soil->x));
   if (walls)
     box.extend(bounding_box(walls->x));
   grid_.setup(box, kernel_.support());
+  const int every = time_params_.reorder_interval;
+  const bool reorder = every > 0 && step_ % every == 0;
   if (water) {
     water_cells_.build(grid_, water->x);
-    const int every = time_params_.reorder_interval;
-    if (every > 0 && step_ % every == 0) {
+    if (reorder) {
       permute_particles(*water, water_cells_.index());
       water_cells_.build(grid_, water->x);
+    }
+  }
+  if (soil) {
+    soil_cells_.build(grid_, soil->x);
+    if (reorder) {
+      permute_particles(*soil, soil_cells_.index());
+      soil_cells_.build(grid_, soil->x);
     }
   }
   if (walls)
@@ -104,6 +127,12 @@ const SystemRates& ParticleSystem<dim>::compute_rates() {
       extrapolate_water_to_walls(*walls, *water, grid_, water_cells_, kernel_, *water_model);
     rates_.water = water_model->compute_rates(*water, grid_, water_cells_, walls.get(),
                                               walls ? &wall_cells_ : nullptr, kernel_);
+  }
+  if (soil) {
+    if (walls)
+      soil_model->extrapolate_to_walls(*walls, *soil, grid_, soil_cells_, kernel_);
+    rates_.soil = soil_model->compute_rates(*soil, grid_, soil_cells_, walls.get(),
+                                            walls ? &wall_cells_ : nullptr, kernel_);
   }
   timers_.interactions += seconds_since(t0);
   return rates_;
@@ -127,6 +156,14 @@ std::vector<TimeStepLimit> ParticleSystem<dim>::time_step_limits() const {
            time_params_.viscous_factor * h * h * water_model->parameters().reference_density / mu,
            "water", -1});
   }
+  if (soil && soil->size() > 0) {
+    const auto& r = rates_.soil;
+    limits.push_back({"soil_acoustic", time_params_.acoustic_factor * h / r.max_signal_speed,
+                      "soil", r.max_signal_particle});
+    if (r.max_acceleration > 0)
+      limits.push_back({"soil_force", time_params_.force_factor * std::sqrt(h / r.max_acceleration),
+                        "soil", r.max_acceleration_particle});
+  }
   return limits;
 }
 
@@ -145,6 +182,10 @@ void ParticleSystem<dim>::integrate(double dt, const std::string& criterion) {
   dt_criterion_ = criterion;
   if (water)
     leapfrog_update(*water, dt_prev_, dt);
+  if (soil) {
+    soil_model->update_stress(*soil, dt_prev_, dt);
+    leapfrog_update(*soil, dt_prev_, dt);
+  }
   time_ += dt;
   dt_prev_ = dt;
   ++step_;
@@ -167,6 +208,8 @@ std::string ParticleSystem<dim>::describe(const std::string& phase, int particle
   };
   if (phase == "water" && water)
     write(*water);
+  else if (phase == "soil" && soil)
+    write(*soil);
   else if (phase == "wall" && walls)
     write(*walls);
   else
@@ -177,39 +220,41 @@ std::string ParticleSystem<dim>::describe(const std::string& phase, int particle
 template <int dim>
 void ParticleSystem<dim>::check_state() const {
   const auto t0 = Clock::now();
-  if (water) {
-    const auto& w = *water;
-    const double rho0 = water_model->eos().rho0();
-    const long n = static_cast<long>(w.size());
+  const auto check = [&](const auto& p, const std::string& name, double rho0) {
+    const long n = static_cast<long>(p.size());
     long bad = n;
-#pragma omp parallel for schedule(static) reduction(min : bad)
-    for (long i = 0; i < n; ++i) {
-      const auto k = static_cast<std::size_t>(i);
-      const bool finite = w.x[k].allFinite() && w.v[k].allFinite() && std::isfinite(w.rho[k]);
-      const double ratio = w.rho[k] / rho0;
+    const auto is_bad = [&](std::size_t k) {
+      const bool finite = p.x[k].allFinite() && p.v[k].allFinite() && std::isfinite(p.rho[k]);
+      const double ratio = p.rho[k] / rho0;
       bool outside = false;
       for (int d = 0; d < dim; ++d)
-        outside = outside || w.x[k][d] < domain_.lower[d] || w.x[k][d] > domain_.upper[d];
-      if (!finite || !(ratio > 0.2 && ratio < 5.0) || outside)
+        outside = outside || p.x[k][d] < domain_.lower[d] || p.x[k][d] > domain_.upper[d];
+      return !finite || !(ratio > 0.2 && ratio < 5.0) || outside;
+    };
+#pragma omp parallel for schedule(static) reduction(min : bad)
+    for (long i = 0; i < n; ++i)
+      if (is_bad(static_cast<std::size_t>(i)))
         bad = std::min(bad, i);
-    }
-    if (bad < n) {
-      const auto k = static_cast<std::size_t>(bad);
-      std::string cause;
-      if (!(w.x[k].allFinite() && w.v[k].allFinite() && std::isfinite(w.rho[k])))
-        cause = "non-finite position, velocity or density";
-      else if (!(w.rho[k] / rho0 > 0.2 && w.rho[k] / rho0 < 5.0))
-        cause = "density ratio rho/rho0 = " + format_real(w.rho[k] / rho0) + " outside (0.2, 5)";
-      else
-        cause = "particle left the domain";
-      throw InstabilityError(
-          "Unstable at t = " + format_real(time_) + " s (step " + std::to_string(step_) +
-          ", dt = " + format_real(dt_prev_) + " s" +
-          (dt_criterion_.empty() ? std::string()
-                                 : " set by the '" + dt_criterion_ + "' criterion") +
-          "): " + cause + " at " + describe("water", static_cast<int>(bad)) + ".");
-    }
-  }
+    if (bad == n)
+      return;
+    const auto k = static_cast<std::size_t>(bad);
+    std::string cause;
+    if (!(p.x[k].allFinite() && p.v[k].allFinite() && std::isfinite(p.rho[k])))
+      cause = "non-finite position, velocity or density";
+    else if (!(p.rho[k] / rho0 > 0.2 && p.rho[k] / rho0 < 5.0))
+      cause = "density ratio rho/rho0 = " + format_real(p.rho[k] / rho0) + " outside (0.2, 5)";
+    else
+      cause = "particle left the domain";
+    throw InstabilityError(
+        "Unstable at t = " + format_real(time_) + " s (step " + std::to_string(step_) +
+        ", dt = " + format_real(dt_prev_) + " s" +
+        (dt_criterion_.empty() ? std::string() : " set by the '" + dt_criterion_ + "' criterion") +
+        "): " + cause + " at " + describe(name, static_cast<int>(bad)) + ".");
+  };
+  if (water)
+    check(*water, "water", water_model->eos().rho0());
+  if (soil)
+    check(*soil, "soil", soil_model->parameters().dry_density());
   timers_.integration += seconds_since(t0);
 }
 

@@ -17,6 +17,7 @@
 #include "sph/boundary/walls.h"
 #include "sph/core/kernel.h"
 #include "sph/core/neighbour_search.h"
+#include "sph/soil/soil.h"
 #include "sph/solver/time_step.h"
 #include "sph/water/water.h"
 
@@ -40,6 +41,7 @@ struct StepTimers {
 /// Statistics of the last rate evaluation, per phase (for the time-step criteria).
 struct SystemRates {
   RateStatistics water;
+  RateStatistics soil;
 };
 
 template <int dim>
@@ -53,6 +55,8 @@ public:
   std::unique_ptr<WaterPhase<dim>> water;
   std::unique_ptr<WaterModel<dim>> water_model;
   std::unique_ptr<WallPhase<dim>> walls;
+  std::unique_ptr<SoilPhase<dim>> soil;
+  std::unique_ptr<SoilModel<dim>> soil_model;
 
   /// Sizes the per-particle fields, sorts the walls, evaluates the rates once and checks a
   /// user-fixed step against the stable limit (InputError if it is above).  Call once after the
@@ -89,6 +93,7 @@ public:
   const CellGrid<dim>& grid() const { return grid_; }
   const CellList<dim>& water_cells() const { return water_cells_; }
   const CellList<dim>& wall_cells() const { return wall_cells_; }
+  const CellList<dim>& soil_cells() const { return soil_cells_; }
   StepTimers& timers() { return timers_; }
   const StepTimers& timers() const { return timers_; }
   /// "water particle 12 (id 40) at (0.1, 0.25)".
@@ -108,6 +113,7 @@ private:
   CellGrid<dim> grid_;
   CellList<dim> water_cells_;
   CellList<dim> wall_cells_;
+  CellList<dim> soil_cells_;
   BoundingBox<dim> domain_;
 
   SystemRates rates_;

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "sph/boundary/walls.h"
+#include "sph/core/kernel_correction.h"
 
 namespace caisson::sph {
 
@@ -258,29 +259,14 @@ void WaterModel<dim>::compute_gradient_correction(WaterPhase<dim>& w, const Cell
                                                   const WallPhase<dim>* walls,
                                                   const CellList<dim>* wall_cells,
                                                   const WendlandC2<dim>& kernel) const {
-  const long n = static_cast<long>(w.size());
-#pragma omp parallel for schedule(static)
-  for (long ia = 0; ia < n; ++ia) {
-    const auto a = static_cast<std::size_t>(ia);
-    Mat<dim> m = Mat<dim>::Zero();
-    // M_a = sum_b V_b x_ba (x) grad_a W_ab = -sum_b V_b F x_ab x_ab^T
-    for_each_neighbour(grid, water_cells, w.x[a], kernel.support2(),
-                       [&](int jb, const Vec<dim>& xab, double r2) {
-                         const auto b = static_cast<std::size_t>(jb);
-                         const double f = kernel.f(std::sqrt(r2));
-                         m -= (w.m[b] / w.rho[b] * f) * (xab * xab.transpose());
-                       });
-    if (walls != nullptr)
-      for_each_neighbour(grid, *wall_cells, w.x[a], kernel.support2(),
-                         [&](int jw, const Vec<dim>& xab, double r2) {
-                           const double f = kernel.f(std::sqrt(r2));
-                           m -= (walls->volume[static_cast<std::size_t>(jw)] * f) *
-                                (xab * xab.transpose());
-                         });
-    // Near a free surface M loses rank; keep the plain gradient where it is ill-conditioned.
-    const double det = m.determinant();
-    w.L[a] = det > 0.25 ? Mat<dim>(m.inverse()) : Mat<dim>::Identity();
-  }
+  std::fill(w.L.begin(), w.L.end(), Mat<dim>::Zero());
+  w.volume.resize(w.size());
+  for (std::size_t b = 0; b < w.size(); ++b)
+    w.volume[b] = w.m[b] / w.rho[b];
+  add_correction_moments(w.L, w.x, grid, water_cells, w.volume.data(), kernel);
+  if (walls != nullptr)
+    add_correction_moments(w.L, w.x, grid, *wall_cells, walls->volume.data(), kernel);
+  invert_correction(w.L);
 }
 
 template <int dim>

@@ -101,6 +101,7 @@ struct WaterPhase : ParticleArrays<dim> {
   std::vector<double> p_rho2; ///< p / rho^2 (scratch)
   std::vector<double> rho_h;  ///< hydrostatic density for the density diffusion (scratch)
   std::vector<Mat<dim>> L;    ///< kernel gradient correction matrix (scratch, only if used)
+  std::vector<double> volume; ///< m / rho (scratch, only with the gradient correction)
 
   template <class F>
   void for_each_array(F&& f) {
@@ -110,6 +111,7 @@ struct WaterPhase : ParticleArrays<dim> {
     f("p_over_rho2", p_rho2, kScratch);
     f("hydrostatic_density", rho_h, kScratch);
     f("gradient_correction", L, kScratch);
+    f("volume", volume, kScratch);
   }
   /// Sizes the per-particle arrays that are not part of ParticleArrays::push_back.
   void resize_fields() {

@@ -87,3 +87,41 @@ caisson_input_test(stability:dam_break_low_sound_speed 3 "density ratio rho/rho0
   ${CAISSON_SCENES}/dam_break.prm --set Water/sound_speed=0.3 --set DamBreak/dx=0.0028575
   --output ${CAISSON_TEST_OUT}/unstable)
 set_tests_properties(stability:dam_break_low_sound_speed PROPERTIES LABELS stability)
+
+include(${CMAKE_CURRENT_SOURCE_DIR}/fem.cmake)
+
+# ---- soil ---------------------------------------------------------------------------------
+# Geostatic dry layer, 20 x 20 particles: sigma'_v and sigma'_h = K0 sigma'_v, bound 3%.
+caisson_scene_test(geostatic geostatic.prm
+  SET Geostatic/dx=0.5 Output/particle_interval=0.5
+  CHECK --expect "errors.sigma_v_rel_l2 < 0.03" --expect "errors.sigma_h_rel_l2 < 0.03"
+        --expect "k_mid_depth > 0.397" --expect "k_mid_depth < 0.422"
+        --columns sigma_v_error,k_mid --png geostatic_stress.png)
+# From zero stress under gravity (damped): the laterally confined elastic answer is
+# K0 = nu/(1 - nu) = 0.4286; bound 3%.
+caisson_scene_test(geostatic_gravity_loading geostatic.prm
+  SET Geostatic/dx=0.5 Geostatic/initial_state=gravity_loading Soil/damping=0.05
+      Time/end_time=2 Output/particle_interval=1
+  CHECK --expect "errors.sigma_v_rel_l2 < 0.03" --expect "k_mid_depth > 0.4157"
+        --expect "k_mid_depth < 0.4414")
+# Bui et al. (2008) column collapse at dx = 5 mm (800 particles): the first sliding wedge's slip
+# surface within 15% of the Rankine plane 45 + phi/2 = 54.9 deg (measured 47.8), and a run-out
+# of more than the column width.
+caisson_scene_test(column_collapse column_collapse.prm
+  SET ColumnCollapse/dx=0.005 Output/particle_interval=0.25
+  CHECK --expect "failure_angle_initial_deg > 46.7" --expect "failure_angle_initial_deg < 63.1"
+        --expect "runout_normalised > 0.5" --columns runout,height
+        --png column_collapse_profile.png)
+
+# ---- soil stability -----------------------------------------------------------------------
+# 100 times stiffer soil (E = 4.5 GPa): the automatic step follows the 10 times faster P-wave.
+caisson_scene_test(stability_stiff_soil geostatic.prm
+  SET Geostatic/dx=0.5 Soil/youngs_modulus=4.5e9 Time/end_time=0.2 Output/plots=false
+  CHECK --expect "errors.sigma_v_rel_l2 < 0.03" LABELS stability)
+# A 45-degree free slope of phi = 36.2 sand fails and must come to rest without blowing up.
+caisson_scene_test(stability_sand_slope column_collapse.prm
+  SET ColumnCollapse/width=20 ColumnCollapse/height=10 ColumnCollapse/floor_length=40
+      ColumnCollapse/dx=0.5 ColumnCollapse/slope_angle=45 Soil/grain_density=2704
+      Soil/porosity=0.422 Soil/youngs_modulus=45e6 Soil/friction_angle=36.2 Time/end_time=4
+      Output/plots=false
+  CHECK --expect "runout > 20" LABELS stability)

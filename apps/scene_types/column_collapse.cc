@@ -1,0 +1,250 @@
+/// Granular column collapse of Bui, Fukagawa, Sako & Ohno (2008), IJNAMG 32:1537 (validation.md
+/// section 4): aluminium bars, plane strain, a column 0.2 m wide and 0.1 m high against the left
+/// wall, released at t = 0 onto a floor.  The paper gives figures, not tables: the scene reports
+/// the final run-out, the final height at the wall and the angle of the failure surface (the
+/// boundary of the undisturbed wedge), to be compared with the Rankine active plane
+/// 45 + phi/2.  Two failure angles are measured: the slip surface of the first sliding wedge
+/// (the boundary of the particles moving faster than 20% of the fastest one, fitted over the
+/// column's height, at the first sample where the fastest particle exceeds sqrt(g H0)/2), and
+/// the boundary of the undisturbed region at the end (particles that moved less than
+/// static_threshold dx), which includes the retrogressive failures that follow.  With
+/// slope_angle < 90 the initial shape is a slope (a stability case).
+
+#include <cmath>
+#include <fstream>
+#include <map>
+
+#include "apps/scene.h"
+#include "apps/scene_types/soil_setup.h"
+#include "apps/scene_types/water_setup.h"
+#include "common/files.h"
+#include "sph/core/lattice.h"
+
+namespace caisson::app {
+
+namespace {
+
+constexpr double pi = 3.14159265358979323846;
+
+class ColumnCollapseScene : public ParticleScene {
+public:
+  std::string type() const override { return "column_collapse"; }
+
+  void declare(ParameterVisitor& v) override {
+    {
+      Section s(v, "ColumnCollapse");
+      v.real("width", width_, "m", Range::positive(), "Width L0 of the column");
+      v.real("height", height_, "m", Range::positive(), "Height H0 of the column");
+      v.real("floor_length", floor_, "m", Range::positive(), "Length of the floor");
+      v.real("dx", dx_, "m", Range::positive(), "Particle spacing");
+      v.real("slope_angle", slope_, "deg", Range::open_closed(0, 90),
+             "Angle of the free face: 90 = a vertical column, less = a slope with its toe at x = "
+             "width");
+      v.choice("floor", floor_slip_, {"no_slip", "friction", "free_slip"},
+               "Condition of the soil on the floor (friction: Soil/wall_friction_angle)");
+      v.real("static_threshold", threshold_, "-", Range::positive(),
+             "A particle that moved less than this many dx belongs to the undisturbed wedge");
+    }
+    {
+      Section s(v, "Soil");
+      soil_.declare(v);
+    }
+    declare_common(v);
+  }
+
+  void check() const override {
+    if (floor_ < width_)
+      throw_out_of_range("ColumnCollapse/floor_length", floor_, Range::at_least(width_), "m",
+                         "the floor must be at least as long as the column is wide");
+    if (dx_ > 0.1 * std::min(width_, height_))
+      throw_out_of_range("ColumnCollapse/dx", dx_,
+                         Range::open_closed(0, 0.1 * std::min(width_, height_)), "m",
+                         "at least 10 particles across the column");
+  }
+
+  void build() override {
+    make_system(dx_);
+    auto& sys = *system_;
+    sys.soil_model = std::make_unique<sph::SoilModel<2>>(soil_, sys.gravity(), dx_);
+    const double cot = slope_ < 90 ? 1.0 / std::tan(slope_ * pi / 180) : 0.0;
+    const auto points = sph::lattice_in_box<2>(
+        sph::Vec<2>(0, 0), sph::Vec<2>(width_, height_), dx_,
+        [&](const sph::Vec<2>& p) { return p[0] < width_ - cot * p[1]; });
+    add_soil(sys, points, dx_);
+    // Before release the column stands in its geostatic state.
+    sys.soil_model->set_geostatic_stress(*sys.soil, height_, soil_.dry_density() * gravity_,
+                                         soil_.initial_k0());
+    const sph::WallSlip floor = floor_slip_ == "no_slip"    ? sph::WallSlip::no_slip
+                                : floor_slip_ == "friction" ? sph::WallSlip::friction
+                                                            : sph::WallSlip::free_slip;
+    // Left wall: the wall the column stands against (frictionless); floor as chosen; the far
+    // end of the floor has a wall too.
+    add_tank_walls(sys, sph::Vec<2>(0, 0), sph::Vec<2>(floor_, 1.5 * height_), dx_,
+                   [&](const sph::Vec<2>& p) {
+                     return p[1] < 0 ? floor : sph::WallSlip::free_slip;
+                   });
+    sys.initialise();
+  }
+
+  std::vector<std::string> columns() const override {
+    return {"runout", "height", "runout_particle", "kinetic_energy", "max_speed"};
+  }
+
+  std::vector<double> values() override {
+    const auto& s = *system_->soil;
+    double ke = 0, vmax = 0;
+    for (std::size_t i = 0; i < s.size(); ++i) {
+      ke += 0.5 * s.m[i] * s.v[i].squaredNorm();
+      vmax = std::max(vmax, s.v[i].norm());
+    }
+    if (std::isnan(initial_angle_) && vmax > 0.5 * std::sqrt(gravity_ * height_)) {
+      initial_angle_ = sliding_wedge_angle(0.2 * vmax);
+      initial_angle_time_ = system_->time();
+    }
+    return {runout(), final_height(), runout_particle(), ke, vmax};
+  }
+
+  void finish(const std::string& out_dir, Json& summary) override {
+    const auto& s = *system_->soil;
+    const double angle = failure_angle();
+    summary["runout"] = runout();
+    summary["runout_particle"] = runout_particle();
+    summary["failure_angle_initial_deg"] = initial_angle_;
+    summary["failure_angle_initial_time"] = initial_angle_time_;
+    summary["runout_normalised"] = (runout() - width_) / width_;
+    summary["final_height"] = final_height();
+    summary["final_height_normalised"] = final_height() / height_;
+    summary["failure_angle_final_deg"] = angle;
+    summary["rankine_angle_deg"] = summary_rankine();
+    summary["errors"]["initial_failure_angle_vs_rankine"] =
+        std::abs(initial_angle_ - summary_rankine()) / summary_rankine();
+    summary["reference"] = "Bui et al. (2008) set-up; failure plane against 45 + phi/2";
+    std::ofstream f(out_dir + "/final_particles.csv");
+    f << "x,y,x0,y0,displacement,plastic_strain\n";
+    for (std::size_t i = 0; i < s.size(); ++i)
+      f << format_real(s.x[i][0]) << "," << format_real(s.x[i][1]) << ","
+        << format_real(s.x0[i][0]) << "," << format_real(s.x0[i][1]) << ","
+        << format_real((s.x[i] - s.x0[i]).norm()) << "," << format_real(s.plastic_strain[i])
+        << "\n";
+    std::ofstream g(out_dir + "/failure_surface.csv");
+    g << "y0,x0_boundary\n";
+    for (const auto& [y, x] : wedge_boundary())
+      g << format_real(y) << "," << format_real(x) << "\n";
+  }
+
+  std::string plot_script() const override { return "plot_column_collapse.py"; }
+
+private:
+  double summary_rankine() const { return 45 + 0.5 * soil_.constitutive.friction_angle; }
+
+  /// The furthest particle + dx/2.
+  double runout_particle() const {
+    const auto& s = *system_->soil;
+    double xmax = 0;
+    for (std::size_t i = 0; i < s.size(); ++i)
+      xmax = std::max(xmax, s.x[i][0]);
+    return xmax + 0.5 * dx_;
+  }
+
+  /// The toe of the deposit as a gauge sees it (as the dam break's front): the furthest point
+  /// one smoothing length above the floor where the soil's SPH volume fraction reaches 0.5;
+  /// isolated particles strung out ahead of the toe do not count.
+  double runout() const {
+    const auto& s = *system_->soil;
+    const auto& k = system_->kernel();
+    const double h = k.h();
+    for (double x = runout_particle() + h; x > 0; x -= 0.1 * dx_) {
+      double sum = 0;
+      sph::for_each_neighbour(system_->grid(), system_->soil_cells(), sph::Vec<2>(x, h),
+                              k.support2(), [&](int j, const sph::Vec<2>&, double r2) {
+                                const auto b = static_cast<std::size_t>(j);
+                                sum += s.m[b] / s.rho[b] * k.w(std::sqrt(r2));
+                              });
+      if (sum >= 0.5)
+        return x;
+    }
+    return 0.0;
+  }
+
+  /// Angle of the line fitted to the boundary of the particles moving faster than `v_limit`
+  /// (per row of current positions, the right-most slow particle), over the rows below 0.9 H0.
+  double sliding_wedge_angle(double v_limit) const {
+    const auto& s = *system_->soil;
+    std::map<long, double> boundary;
+    for (std::size_t i = 0; i < s.size(); ++i)
+      if (s.v[i].norm() < v_limit) {
+        const long row = static_cast<long>(std::floor(s.x[i][1] / dx_));
+        auto [it, fresh] = boundary.emplace(row, s.x[i][0]);
+        if (!fresh)
+          it->second = std::max(it->second, s.x[i][0]);
+      }
+    std::vector<std::pair<double, double>> pts;
+    for (const auto& [row, x] : boundary)
+      if ((row + 0.5) * dx_ < 0.9 * height_)
+        pts.emplace_back(x, (row + 0.5) * dx_);
+    return fitted_angle(pts);
+  }
+
+  /// Angle from the horizontal of the least-squares line y(x) through `pts`.
+  static double fitted_angle(const std::vector<std::pair<double, double>>& pts) {
+    double sx = 0, sy = 0, sxx = 0, sxy = 0;
+    const double n = static_cast<double>(pts.size());
+    for (const auto& [x, y] : pts) {
+      sx += x;
+      sy += y;
+      sxx += x * x;
+      sxy += x * y;
+    }
+    if (pts.size() < 3 || n * sxx - sx * sx <= 0)
+      return NAN;
+    const double b = (n * sxy - sx * sy) / (n * sxx - sx * sx);
+    return std::atan(std::abs(b)) * 180 / pi;
+  }
+
+  double final_height() const {
+    const auto& s = *system_->soil;
+    double ymax = 0;
+    for (std::size_t i = 0; i < s.size(); ++i)
+      if (s.x[i][0] < 2 * dx_)
+        ymax = std::max(ymax, s.x[i][1]);
+    return ymax + 0.5 * dx_;
+  }
+
+  /// Per initial row (y0): the largest initial x of a particle that stayed (moved < threshold).
+  std::map<double, double> wedge_boundary() const {
+    const auto& s = *system_->soil;
+    std::map<double, double> boundary;
+    for (std::size_t i = 0; i < s.size(); ++i) {
+      const double y0 = std::round(s.x0[i][1] / dx_) * dx_;
+      auto it = boundary.find(y0);
+      if (it == boundary.end())
+        it = boundary.emplace(y0, -1.0).first;
+      if ((s.x[i] - s.x0[i]).norm() < threshold_ * dx_)
+        it->second = std::max(it->second, s.x0[i][0]);
+    }
+    return boundary;
+  }
+
+  /// Angle from the horizontal of the line fitted (least squares, y on x) to the wedge boundary
+  /// in the rows it cuts (0 < x_b < width - dx).
+  double failure_angle() const {
+    std::vector<std::pair<double, double>> pts;
+    for (const auto& [y, x] : wedge_boundary())
+      if (x > 0 && x < width_ - dx_)
+        pts.emplace_back(x, y);
+    return fitted_angle(pts);
+  }
+
+  double width_ = 0.2, height_ = 0.1, floor_ = 0.6, dx_ = 0.002, slope_ = 90, threshold_ = 1.0;
+  std::string floor_slip_ = "no_slip";
+  double initial_angle_ = NAN, initial_angle_time_ = NAN;
+  sph::SoilParameters soil_;
+};
+
+} // namespace
+
+std::unique_ptr<Scene> make_column_collapse_scene() {
+  return std::make_unique<ColumnCollapseScene>();
+}
+
+} // namespace caisson::app

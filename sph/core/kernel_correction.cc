@@ -1,0 +1,46 @@
+#include "sph/core/kernel_correction.h"
+
+#include <cmath>
+
+namespace caisson::sph {
+
+template <int dim>
+void add_correction_moments(std::vector<Mat<dim>>& m, const std::vector<Vec<dim>>& x,
+                            const CellGrid<dim>& grid, const CellList<dim>& source,
+                            const double* volume, const WendlandC2<dim>& kernel) {
+  const long n = static_cast<long>(x.size());
+#pragma omp parallel for schedule(static)
+  for (long ia = 0; ia < n; ++ia) {
+    const auto a = static_cast<std::size_t>(ia);
+    Mat<dim> sum = Mat<dim>::Zero();
+    // x_ba (x) grad_a W_ab = -F x_ab x_ab^T
+    for_each_neighbour(grid, source, x[a], kernel.support2(),
+                       [&](int jb, const Vec<dim>& xab, double r2) {
+                         const double f = kernel.f(std::sqrt(r2));
+                         sum -= (volume[jb] * f) * (xab * xab.transpose());
+                       });
+    m[a] += sum;
+  }
+}
+
+template <int dim>
+void invert_correction(std::vector<Mat<dim>>& m, double min_det) {
+  const long n = static_cast<long>(m.size());
+#pragma omp parallel for schedule(static)
+  for (long ia = 0; ia < n; ++ia) {
+    auto& ma = m[static_cast<std::size_t>(ia)];
+    const double det = ma.determinant();
+    ma = det > min_det ? Mat<dim>(ma.inverse()) : Mat<dim>::Identity();
+  }
+}
+
+template void add_correction_moments(std::vector<Mat<2>>&, const std::vector<Vec<2>>&,
+                                     const CellGrid<2>&, const CellList<2>&, const double*,
+                                     const WendlandC2<2>&);
+template void add_correction_moments(std::vector<Mat<3>>&, const std::vector<Vec<3>>&,
+                                     const CellGrid<3>&, const CellList<3>&, const double*,
+                                     const WendlandC2<3>&);
+template void invert_correction(std::vector<Mat<2>>&, double);
+template void invert_correction(std::vector<Mat<3>>&, double);
+
+} // namespace caisson::sph

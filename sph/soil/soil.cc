@@ -1,0 +1,364 @@
+#include "sph/soil/soil.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include <Eigen/Eigenvalues>
+
+#include "sph/boundary/walls.h"
+#include "sph/core/kernel_correction.h"
+
+namespace caisson::sph {
+
+namespace {
+constexpr double pi = 3.14159265358979323846;
+
+/// In-plane (dim x dim) block of a 3x3 tensor.
+template <int dim>
+Mat<dim> in_plane(const Tensor3& t) {
+  return t.template topLeftCorner<dim, dim>();
+}
+
+/// The artificial stress of Gray et al. (2001): in the principal frame of the in-plane stress,
+/// R^a = -eps sigma^a / rho^2 for tensile sigma^a, 0 otherwise.
+template <int dim>
+Mat<dim> artificial_stress(const Mat<dim>& sigma, double rho, double eps) {
+  Mat<dim> r = Mat<dim>::Zero();
+  if (eps <= 0)
+    return r;
+  if constexpr (dim == 2) {
+    const double sxx = sigma(0, 0), syy = sigma(1, 1), sxy = sigma(0, 1);
+    const double mean = 0.5 * (sxx + syy);
+    const double rad = std::sqrt(0.25 * (sxx - syy) * (sxx - syy) + sxy * sxy);
+    const double s1 = mean + rad, s2 = mean - rad;
+    if (s1 <= 0)
+      return r; // both compressive (s2 <= s1)
+    const double theta = 0.5 * std::atan2(2 * sxy, sxx - syy);
+    const double c = std::cos(theta), s = std::sin(theta);
+    const double r1 = -eps * s1 / (rho * rho);
+    const double r2 = s2 > 0 ? -eps * s2 / (rho * rho) : 0.0;
+    r(0, 0) = r1 * c * c + r2 * s * s;
+    r(1, 1) = r1 * s * s + r2 * c * c;
+    r(0, 1) = r(1, 0) = (r1 - r2) * s * c;
+    return r;
+  } else {
+    Eigen::SelfAdjointEigenSolver<Mat<dim>> es(sigma);
+    Vec<dim> rv;
+    for (int a = 0; a < dim; ++a)
+      rv[a] = es.eigenvalues()[a] > 0 ? -eps * es.eigenvalues()[a] / (rho * rho) : 0.0;
+    return es.eigenvectors() * rv.asDiagonal() * es.eigenvectors().transpose();
+  }
+}
+
+} // namespace
+
+void SoilParameters::declare(ParameterVisitor& v) {
+  v.real("grain_density", grain_density, "kg/m^3", Range::positive(),
+         "Density of the soil grains rho~_s");
+  v.real("porosity", porosity, "-", Range::closed_open(0.0, 1.0),
+         "Initial porosity n0; the dry (apparent) density is (1 - n0) rho~_s");
+  constitutive.declare(v);
+  v.real("artificial_viscosity", artificial_viscosity, "-", Range::closed(0.0, 5.0),
+         "Monaghan artificial-viscosity alpha of the soil");
+  v.real("artificial_viscosity_beta", artificial_viscosity_beta, "-", Range::closed(0.0, 5.0),
+         "Monaghan artificial-viscosity beta of the soil");
+  v.real("artificial_stress", artificial_stress, "-", Range::closed(0.0, 1.0),
+         "Artificial stress eps against the tensile instability (Gray et al. 2001); 0 = off");
+  v.real("artificial_stress_exponent", artificial_stress_exponent, "-", Range::closed(1.0, 10.0),
+         "Exponent n of f = W(r)/W(dx) in the artificial stress");
+  v.flag("gradient_correction", gradient_correction,
+         "Kernel gradient correction of the stress divergence and the velocity gradient");
+  v.real("damping", damping, "-", Range::closed(0.0, 1.0),
+         "Velocity damping xi of the soil, a -= xi (c/h) v (for quasi-static settling); 0 = off");
+  v.real("wall_friction_angle", wall_friction_angle, "deg", Range::closed_open(0.0, 90.0),
+         "Coulomb friction angle between soil and walls of type 'friction'");
+  v.choice("earth_pressure", earth_pressure,
+           {{"jaky", EarthPressure::jaky},
+            {"elastic", EarthPressure::elastic},
+            {"value", EarthPressure::value}},
+           "Initial K0: jaky (1 - sin phi), elastic (nu / (1 - nu)) or value (Soil/k0)");
+  v.real("k0", k0, "-", Range::closed(0.0, 10.0),
+         "Initial earth-pressure coefficient when earth_pressure = value");
+}
+
+void SoilParameters::check() const {
+  if (!Range::positive().contains(grain_density))
+    throw_out_of_range("Soil/grain_density", grain_density, Range::positive(), "kg/m^3");
+  if (!Range::closed_open(0.0, 1.0).contains(porosity))
+    throw_out_of_range("Soil/porosity", porosity, Range::closed_open(0.0, 1.0), "-");
+  constitutive.check();
+  if (!Range::closed(0.0, 1.0).contains(artificial_stress))
+    throw_out_of_range("Soil/artificial_stress", artificial_stress, Range::closed(0.0, 1.0), "-");
+  if (!Range::closed(0.0, 1.0).contains(damping))
+    throw_out_of_range("Soil/damping", damping, Range::closed(0.0, 1.0), "-");
+  if (!Range::closed_open(0.0, 90.0).contains(wall_friction_angle))
+    throw_out_of_range("Soil/wall_friction_angle", wall_friction_angle,
+                       Range::closed_open(0.0, 90.0), "deg");
+}
+
+double SoilParameters::initial_k0() const {
+  switch (earth_pressure) {
+  case EarthPressure::jaky:
+    return 1.0 - std::sin(constitutive.friction_angle * pi / 180.0);
+  case EarthPressure::elastic:
+    return constitutive.poisson_ratio / (1.0 - constitutive.poisson_ratio);
+  case EarthPressure::value:
+    break;
+  }
+  return k0;
+}
+
+template <int dim>
+SoilModel<dim>::SoilModel(const SoilParameters& params, const Vec<dim>& gravity, double dx)
+    : params_(params), dp_((params.check(), params.constitutive)), gravity_(gravity), dx_(dx) {}
+
+template <int dim>
+void SoilModel<dim>::set_geostatic_stress(SoilPhase<dim>& s, double surface_level,
+                                          double unit_weight, double k0) const {
+  const double g = gravity_.norm();
+  for (std::size_t k = 0; k < s.size(); ++k) {
+    const double height = g > 0 ? -gravity_.dot(s.x[k]) / g : s.x[k][dim - 1];
+    const double depth = std::max(0.0, surface_level - height);
+    const double sv = -unit_weight * depth;
+    Tensor3 sigma = Tensor3::Zero();
+    for (int d = 0; d < 3; ++d)
+      sigma(d, d) = k0 * sv;
+    sigma(dim - 1, dim - 1) = sv; // the vertical axis is the last one
+    s.set_stress(k, sigma);
+  }
+}
+
+template <int dim>
+void SoilModel<dim>::extrapolate_to_walls(WallPhase<dim>& walls, const SoilPhase<dim>& soil,
+                                          const CellGrid<dim>& grid,
+                                          const CellList<dim>& soil_cells,
+                                          const WendlandC2<dim>& kernel) const {
+  const long n = static_cast<long>(walls.size());
+  const double tan_delta = std::tan(params_.wall_friction_angle * pi / 180.0);
+  const double rho0 = params_.dry_density();
+#pragma omp parallel for schedule(static)
+  for (long iw = 0; iw < n; ++iw) {
+    const auto w = static_cast<std::size_t>(iw);
+    double sum_w = 0.0, sum_rho = 0.0;
+    Tensor3 sum_sigma = Tensor3::Zero();
+    Vec<dim> sum_rho_r = Vec<dim>::Zero();
+    Vec<dim> sum_v = Vec<dim>::Zero();
+    for_each_neighbour(grid, soil_cells, walls.x[w], kernel.support2(),
+                       [&](int js, const Vec<dim>& xws, double r2) {
+                         const auto s = static_cast<std::size_t>(js);
+                         const double wk = kernel.w(std::sqrt(r2));
+                         sum_w += wk;
+                         sum_rho += soil.rho[s] * wk;
+                         sum_sigma += wk * soil.stress[s];
+                         sum_rho_r += (soil.rho[s] * wk) * xws;
+                         sum_v += wk * soil.v[s];
+                       });
+    const Vec<dim> n_w = walls.normal[w];
+    const auto slip = static_cast<WallSlip>(walls.slip[w]);
+    if (sum_w <= 0.0) {
+      walls.soil_stress[w].setZero();
+      walls.soil_rho[w] = rho0;
+      walls.soil_v[w] = walls.v_wall[w];
+      continue;
+    }
+    Tensor3 sigma = sum_sigma / sum_w;
+    const double weight = gravity_.dot(sum_rho_r) / sum_w; // rho g . (x_w - x_s) >= 0 below
+    for (int d = 0; d < 3; ++d)
+      sigma(d, d) -= weight;
+    // Boundary condition on the wall's shear stress (in the wall frame n, t).
+    if (slip != WallSlip::no_slip && n_w.squaredNorm() > 0) {
+      const Mat<dim> s2 = in_plane<dim>(sigma);
+      const Vec<dim> traction = s2 * n_w;
+      const double s_nn = n_w.dot(traction);
+      const Vec<dim> tau = traction - s_nn * n_w; // shear traction on the wall plane
+      const double tau_norm = tau.norm();
+      double keep = 0.0;
+      if (slip == WallSlip::friction && tau_norm > 0) {
+        const double cap = tan_delta * std::max(0.0, -s_nn);
+        keep = std::min(1.0, cap / tau_norm);
+      }
+      if (tau_norm > 0) {
+        // remove (1 - keep) of the shear traction: sigma -= (1-keep) (n (x) tau + tau (x) n)
+        const Mat<dim> dsig = (1.0 - keep) * (n_w * tau.transpose() + tau * n_w.transpose());
+        sigma.template topLeftCorner<dim, dim>() -= dsig;
+      }
+    }
+    walls.soil_stress[w] = sigma;
+    walls.soil_rho[w] = sum_rho / sum_w;
+    const Vec<dim> v_tilde = sum_v / sum_w;
+    if (slip == WallSlip::no_slip)
+      walls.soil_v[w] = 2.0 * walls.v_wall[w] - v_tilde;
+    else
+      walls.soil_v[w] = v_tilde - 2.0 * (v_tilde - walls.v_wall[w]).dot(n_w) * n_w;
+  }
+}
+
+template <int dim>
+void SoilModel<dim>::compute_artificial_stress(SoilPhase<dim>& s) const {
+  const long n = static_cast<long>(s.size());
+  const double eps = params_.artificial_stress;
+#pragma omp parallel for schedule(static)
+  for (long i = 0; i < n; ++i) {
+    const auto k = static_cast<std::size_t>(i);
+    s.art_stress[k] = artificial_stress<dim>(in_plane<dim>(s.stress[k]), s.rho[k], eps);
+    s.tensile[k] = s.art_stress[k].squaredNorm() > 0 ? 1 : 0;
+  }
+}
+
+template <int dim>
+RateStatistics SoilModel<dim>::compute_rates(SoilPhase<dim>& s, const CellGrid<dim>& grid,
+                                             const CellList<dim>& soil_cells,
+                                             const WallPhase<dim>* walls,
+                                             const CellList<dim>* wall_cells,
+                                             const WendlandC2<dim>& kernel) const {
+  const long n = static_cast<long>(s.size());
+  const double h = kernel.h();
+  const double eta2 = 0.01 * h * h;
+  const double support2 = kernel.support2();
+  const double alpha = params_.artificial_viscosity;
+  const double beta = params_.artificial_viscosity_beta;
+  const double n_exp = params_.artificial_stress_exponent;
+  const bool art = params_.artificial_stress > 0;
+  const double inv_w_dx = 1.0 / kernel.w(dx_);
+  const double damping = params_.damping;
+  const double modulus = dp_.constrained_modulus();
+
+  for (std::size_t k = 0; k < s.size(); ++k) {
+    s.volume[k] = s.m[k] / s.rho[k];
+    s.c[k] = std::sqrt(modulus / s.rho[k]);
+  }
+  const bool kgc = params_.gradient_correction;
+  if (kgc) {
+    std::fill(s.L.begin(), s.L.end(), Mat<dim>::Zero());
+    add_correction_moments(s.L, s.x, grid, soil_cells, s.volume.data(), kernel);
+    if (walls != nullptr)
+      add_correction_moments(s.L, s.x, grid, *wall_cells, walls->volume.data(), kernel);
+    invert_correction(s.L);
+  }
+  if (art)
+    compute_artificial_stress(s);
+  else
+    std::fill(s.tensile.begin(), s.tensile.end(), 0);
+
+  RateStatistics stats;
+#pragma omp parallel
+  {
+    RateStatistics local;
+#pragma omp for schedule(static) nowait
+    for (long ii = 0; ii < n; ++ii) {
+      const auto i = static_cast<std::size_t>(ii);
+      const Vec<dim> xi = s.x[i];
+      const Vec<dim> vi = s.v[i];
+      const double rhoi = s.rho[i];
+      const double ci = s.c[i];
+      const Mat<dim> si = in_plane<dim>(s.stress[i]) / (rhoi * rhoi);
+      const Mat<dim> li = kgc ? s.L[i] : Mat<dim>::Identity();
+      const Mat<dim> ri = s.art_stress[i];
+      Vec<dim> acc = Vec<dim>::Zero();
+      Mat<dim> grad_v = Mat<dim>::Zero();
+      double drho = 0.0;
+
+      for_each_neighbour(grid, soil_cells, xi, support2, [&](int jj, const Vec<dim>& xij, double r2) {
+        const auto j = static_cast<std::size_t>(jj);
+        if (j == i)
+          return;
+        double w, f;
+        kernel.w_and_f(r2, w, f);
+        const Vec<dim> gw = f * xij; // grad_i W_ij
+        const Vec<dim> gi = li * gw;
+        const double rhoj = s.rho[j];
+        const Vec<dim> vij = vi - s.v[j];
+        grad_v -= s.volume[j] * (vij * gi.transpose());
+        drho += s.m[j] * vij.dot(gw);
+        const double vx = vij.dot(xij);
+        double pi_ij = 0.0;
+        if (vx < 0.0) {
+          const double mu = h * vx / (r2 + eta2);
+          pi_ij = (-alpha * 0.5 * (ci + s.c[j]) * mu + beta * mu * mu) / (0.5 * (rhoi + rhoj));
+        }
+        const Mat<dim> sj = in_plane<dim>(s.stress[j]) / (rhoj * rhoj);
+        Vec<dim> term = si * gi + (kgc ? Vec<dim>(sj * (s.L[j] * gw)) : Vec<dim>(sj * gw)) -
+                        pi_ij * gw;
+        // The artificial stress acts only where a principal stress is tensile.
+        if (art && (s.tensile[i] || s.tensile[j])) {
+          const double fn = std::pow(w * inv_w_dx, n_exp);
+          term += fn * ((ri + s.art_stress[j]) * gw);
+        }
+        acc += s.m[j] * term;
+      });
+
+      if (walls != nullptr) {
+        const WallPhase<dim>& wl = *walls;
+        for_each_neighbour(grid, *wall_cells, xi, support2,
+                           [&](int jw, const Vec<dim>& xij, double r2) {
+                             const auto b = static_cast<std::size_t>(jw);
+                             const double f = kernel.f(std::sqrt(r2));
+                             const Vec<dim> gw = f * xij;
+                             const Vec<dim> gi = li * gw;
+                             const double rhob = wl.soil_rho[b];
+                             const double mb = rhob * wl.volume[b];
+                             const Vec<dim> vib = vi - wl.soil_v[b];
+                             grad_v -= wl.volume[b] * (vib * gi.transpose());
+                             // Only motion towards or away from the wall changes the
+                             // soil's density: sliding along the wall's dummy lattice would
+                             // otherwise pump density noise into the particles next to it.
+                             drho += mb * (vi - wl.v_wall[b]).dot(wl.normal[b]) *
+                                     wl.normal[b].dot(gw);
+                             const double vx = vib.dot(xij);
+                             double pi_ib = 0.0;
+                             if (vx < 0.0) {
+                               const double mu = h * vx / (r2 + eta2);
+                               pi_ib = (-alpha * ci * mu + beta * mu * mu) / (0.5 * (rhoi + rhob));
+                             }
+                             const Mat<dim> sb =
+                                 in_plane<dim>(wl.soil_stress[b]) / (rhob * rhob);
+                             acc += mb * ((si + sb) * gi - pi_ib * gw);
+                           });
+      }
+
+      acc += gravity_;
+      if (damping > 0)
+        acc -= (damping * ci / h) * vi;
+      s.a[i] = acc;
+      s.drho[i] = drho;
+      s.grad_v[i] = grad_v;
+
+      const double signal = ci + vi.norm();
+      if (signal > local.max_signal_speed) {
+        local.max_signal_speed = signal;
+        local.max_signal_particle = static_cast<int>(i);
+      }
+      const double an = acc.norm();
+      if (an > local.max_acceleration) {
+        local.max_acceleration = an;
+        local.max_acceleration_particle = static_cast<int>(i);
+      }
+    }
+#pragma omp critical
+    stats.merge(local);
+  }
+  return stats;
+}
+
+template <int dim>
+void SoilModel<dim>::update_stress(SoilPhase<dim>& s, double dt_prev, double dt) const {
+  const double kick = 0.5 * (dt_prev + dt);
+  const double half = 0.5 * dt;
+  const long n = static_cast<long>(s.size());
+#pragma omp parallel for schedule(static)
+  for (long ii = 0; ii < n; ++ii) {
+    const auto i = static_cast<std::size_t>(ii);
+    const Tensor3 l = embed<dim>(s.grad_v[i]) * kick;
+    const Tensor3 strain = 0.5 * (l + l.transpose());
+    const Tensor3 spin = 0.5 * (l - l.transpose());
+    const Tensor3 before = s.stress_half[i];
+    dp_.update(s.stress_half[i], strain, spin, s.plastic_strain[i]);
+    s.stress_rate[i] = kick > 0 ? Tensor3((s.stress_half[i] - before) / kick) : Tensor3::Zero();
+    s.stress[i] = s.stress_half[i] + half * s.stress_rate[i];
+  }
+}
+
+template class SoilModel<2>;
+template class SoilModel<3>;
+
+} // namespace caisson::sph
