@@ -11,6 +11,7 @@ std::unique_ptr<Scene> make_hydrostatic_scene();
 std::unique_ptr<Scene> make_dam_break_scene();
 std::unique_ptr<Scene> make_geostatic_scene();
 std::unique_ptr<Scene> make_column_collapse_scene();
+std::unique_ptr<Scene> make_saturated_column_scene();
 std::unique_ptr<Scene> make_cantilever_scene();
 
 namespace {
@@ -21,6 +22,7 @@ const std::vector<std::pair<std::string, Factory>>& registry() {
       {"dam_break", make_dam_break_scene},
       {"geostatic", make_geostatic_scene},
       {"column_collapse", make_column_collapse_scene},
+      {"saturated_column", make_saturated_column_scene},
       {"cantilever", make_cantilever_scene},
   };
   return r;

@@ -88,18 +88,18 @@ double caisson_wall_area_below(const fem::CaissonWallGeometry& geometry, double 
 /// `hydrostatic` (water_density g times the wall's area below water_level, for runs without
 /// water particles).  The horizontal motion is held (the frame is guided).
 struct FrameMotionParameters {
-  std::string mode = "prescribed";          ///< "prescribed" or "free"
-  std::string velocity_schedule = "0:-1";   ///< time:velocity pairs [s:m/s]
-  std::string interpolation = "constant";   ///< "constant" or "linear"
+  std::string mode = "prescribed";           ///< "prescribed" or "free"
+  std::string velocity_schedule = "0:-1";    ///< time:velocity pairs [s:m/s]
+  std::string interpolation = "constant";    ///< "constant" or "linear"
   std::vector<double> tip_position{43.2, 0}; ///< world (x, y) of the blade tip at t = 0 [m]
-  double initial_velocity = 0.0;            ///< free mode: vertical velocity at t = 0 [m/s]
-  double mass_per_length = 343800.0;        ///< free mode: M [kg/m]; default 2500 kg/m^3 times
-                                            ///< the default wall section (137.52 m^2)
-  double gravity = 9.81;                    ///< free mode: g, acting in -y [m/s^2]
-  double jacking_force = 0.0;               ///< free mode: F_jack, downward positive [N/m]
-  std::string buoyancy = "contact";         ///< free mode: "contact" or "hydrostatic"
-  double water_level = 0.0;                 ///< hydrostatic buoyancy: world y of the water [m]
-  double water_density = 1000.0;            ///< hydrostatic buoyancy: rho_f [kg/m^3]
+  double initial_velocity = 0.0;             ///< free mode: vertical velocity at t = 0 [m/s]
+  double mass_per_length = 343800.0;         ///< free mode: M [kg/m]; default 2500 kg/m^3 times
+                                             ///< the default wall section (137.52 m^2)
+  double gravity = 9.81;                     ///< free mode: g, acting in -y [m/s^2]
+  double jacking_force = 0.0;                ///< free mode: F_jack, downward positive [N/m]
+  std::string buoyancy = "contact";          ///< free mode: "contact" or "hydrostatic"
+  double water_level = 0.0;                  ///< hydrostatic buoyancy: world y of the water [m]
+  double water_density = 1000.0;             ///< hydrostatic buoyancy: rho_f [kg/m^3]
 
   /// Declares (or reads) every entry; the caller enters the section.
   void declare(ParameterVisitor& v);
@@ -129,16 +129,17 @@ struct FemStructureParameters {
 /// factory: kind, the elastic material (entries of "Structure" itself), "Structure/Geometry",
 /// "Structure/Motion", "Structure/FE".
 struct StructureParameters {
-  std::string kind = "rigid";            ///< "rigid" or "fem"
-  fem::ElasticParameters elastic;        ///< fem only
-  fem::CaissonWallGeometry geometry;     ///< the wall section (both kinds)
-  FrameMotionParameters motion;          ///< the frame motion (both kinds)
-  FemStructureParameters fe;             ///< fem only
+  std::string kind = "rigid";        ///< "rigid" or "fem"
+  fem::ElasticParameters elastic;    ///< fem only
+  fem::CaissonWallGeometry geometry; ///< the wall section (both kinds)
+  FrameMotionParameters motion;      ///< the frame motion (both kinds)
+  FemStructureParameters fe;         ///< fem only
 
   /// Declares (or reads) `kind`, the elastic entries and the three subsections; the caller
   /// enters "Structure".
   void declare(ParameterVisitor& v);
-  /// Checks every part (sections named from `section`); throws InputError.
+  /// Checks every part, the FE ones for either kind (sections named from `section`); throws
+  /// InputError.
   void check(const std::string& section = "Structure") const;
 };
 
@@ -147,10 +148,10 @@ struct StructureParameters {
 /// A piecewise constant or piecewise linear velocity of time, and its exact integral.
 class VelocitySchedule {
 public:
-  /// Parses "t0:v0, t1:v1, ..." (t0 = 0, strictly increasing times, finite values);
-  /// `interpolation` is "constant" or "linear".  Throws InputError naming `path`.
-  static VelocitySchedule parse(const std::string& path, const std::string& text,
-                                const std::string& interpolation);
+  /// Parses "t0:v0, t1:v1, ..." (t0 = 0, strictly increasing times, finite values; empty
+  /// entries are skipped), interpolated linearly or held constant.  Throws InputError naming
+  /// `path`.
+  static VelocitySchedule parse(const std::string& path, const std::string& text, bool linear);
 
   /// The velocity at time t: constant: v_k for t_k <= t < t_{k+1} (right-continuous); linear:
   /// interpolated; before t0 = 0 the first value, after the last time the last value [m/s].
@@ -224,6 +225,7 @@ private:
 /// The structure as the coupled time loop sees it; see the file comment for one step.
 class Structure {
 public:
+  /// Virtual: structures are owned through std::unique_ptr<Structure>.
   virtual ~Structure() = default;
 
   /// "rigid" or "fem".
@@ -242,12 +244,16 @@ public:
   virtual void advance(double t, double dt) = 0;
   /// The rigid motion of the frame (world frame).
   virtual const RigidMotion& motion() const = 0;
+  /// The frame (its parameters and state: tip position, velocity, applied forces).
+  virtual const FrameMotion& frame() const = 0;
   /// The resultant of the last contact forces: force and moment about the frame's reference
   /// point (reference_point() when they were set).
   virtual Resultant contact_resultant() const = 0;
   /// Writes the outputs of an output time into the existing folder `dir`: `structure.csv` (one
-  /// row per call: step, time and figures()) and, FE, the VTU + PVD field output and
-  /// `structure_sections.csv` (section resultants along the height).
+  /// row per call: time, step and figures()) and, FE, the VTU + PVD field output
+  /// (`structure-NNNNN.vtu`, the step zero-padded to 5 digits, and `structure.pvd`; fields in
+  /// the structure frame) and `structure_sections.csv` (section resultants N, V, M at cuts
+  /// y = section_spacing, 2 section_spacing, ... of the structure frame, one row per cut).
   virtual void write_output(const std::string& dir, long step, double time);
   /// Scalar figures for the time series and the summary, names stable per kind:
   /// tip_position_x, tip_position_y [m], frame_velocity_y [m/s], contact_force_x,
@@ -296,7 +302,7 @@ public:
   Resultant contact_resultant() const override { return resultant_; }
 
   /// The frame and its state.
-  const FrameMotion& frame() const { return frame_; }
+  const FrameMotion& frame() const override { return frame_; }
   /// The outline in the structure frame.
   const InterfacePolyline& outline() const { return mapping_.reference(); }
 
@@ -340,8 +346,11 @@ public:
   FemStructure(const FemStructureParameters& parameters, const fem::ElasticParameters& elastic,
                const fem::CaissonWallGeometry& geometry, const FrameMotionParameters& motion,
                double particle_spacing);
+  /// Releases the FE model before its triangulation.
   ~FemStructure() override;
+  /// Not copyable (owns the deal.II model).
   FemStructure(const FemStructure&) = delete;
+  /// Not copyable.
   FemStructure& operator=(const FemStructure&) = delete;
 
   /// "fem".
@@ -366,7 +375,7 @@ public:
   /// The FE model (for checks and outputs; include fem/elastic_structure.h to use it).
   const fem::ElasticStructure<2>& elastic_structure() const;
   /// The frame and its state.
-  const FrameMotion& frame() const;
+  const FrameMotion& frame() const override;
   /// The force mapping (its report() tells what the last build did).
   const ForceMapping& force_mapping() const;
   /// The displacement mapping of the FE polyline (reference configuration).

@@ -103,6 +103,9 @@ public:
              "even), run one after the other as a convergence table, coarse to fine; each is "
              "refined Cantilever/refinements times more.  Empty: the single mesh "
              "Cantilever/n_x x Cantilever/n_y.  Cantilever/n_x and n_y are ignored otherwise");
+      v.flag("warm_up", warm_up_,
+             "Solve the first mesh once, untimed and unreported, before the table, so that the "
+             "one-time start-up of the libraries (first factorisation) is not in its wall time");
     }
     {
       Section s(v, "Output");
@@ -152,6 +155,13 @@ public:
       long cells_x, cells_y;
       fem::CantileverResult r;
     };
+    if (warm_up_) {
+      fem::CantileverParameters p = beam_;
+      p.n_x = meshes.front().n_x;
+      p.n_y = meshes.front().n_y;
+      p.output_directory.clear();
+      fem::run_cantilever(p);
+    }
     std::vector<Row> rows;
     for (const Mesh& m : meshes) {
       fem::CantileverParameters p = beam_;
@@ -249,6 +259,7 @@ public:
 private:
   fem::CantileverParameters beam_;
   std::string meshes_ = "8x2, 16x4, 32x8, 64x16";
+  bool warm_up_ = true;
   OutputParameters output_;
 };
 

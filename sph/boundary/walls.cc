@@ -25,7 +25,7 @@ void extrapolate_water_to_walls(WallPhase<dim>& walls, const WaterPhase<dim>& wa
                          const double wk = kernel.w(std::sqrt(r2));
                          sum_w += wk;
                          sum_pw += water.p[f] * wk;
-                         sum_rho_r += (water.rho[f] * wk) * xwf;
+                         sum_rho_r += (water.intrinsic_density(f) * wk) * xwf;
                          sum_v += wk * water.v[f];
                        });
     double p = 0.0;
@@ -39,12 +39,14 @@ void extrapolate_water_to_walls(WallPhase<dim>& walls, const WaterPhase<dim>& wa
     const double p_min = -0.9 * eos.b();
     if (p < p_min)
       p = p_min;
-    const double rho = eos.density(p);
+    const double rho_i = eos.density(p); // intrinsic
+    const double n = walls.porosity.empty() ? 1.0 : walls.porosity[w];
+    const double rho = n * rho_i; // apparent (= intrinsic in pure water)
     walls.p[w] = p;
     walls.rho[w] = rho;
     walls.m[w] = rho * walls.volume[w];
-    walls.p_rho2[w] = p / (rho * rho);
-    walls.c[w] = eos.sound_speed(rho);
+    walls.p_rho2[w] = p * n / (rho * rho);
+    walls.c[w] = eos.sound_speed(rho_i);
     walls.v_visc[w] = walls.slip[w] == static_cast<char>(WallSlip::no_slip)
                           ? Vec<dim>(2.0 * walls.v_wall[w] - v_tilde)
                           : v_tilde;

@@ -110,16 +110,27 @@ double SoilParameters::initial_k0() const {
 
 template <int dim>
 SoilModel<dim>::SoilModel(const SoilParameters& params, const Vec<dim>& gravity, double dx)
-    : params_(params), dp_((params.check(), params.constitutive)), gravity_(gravity), dx_(dx) {}
+    : params_(params)
+    , dp_((params.check(), params.constitutive))
+    , gravity_(gravity)
+    , dx_(dx) {}
 
 template <int dim>
 void SoilModel<dim>::set_geostatic_stress(SoilPhase<dim>& s, double surface_level,
                                           double unit_weight, double k0) const {
+  set_geostatic_stress(
+      s, surface_level, [unit_weight](double depth) { return unit_weight * depth; }, k0);
+}
+
+template <int dim>
+void SoilModel<dim>::set_geostatic_stress(SoilPhase<dim>& s, double surface_level,
+                                          const std::function<double(double)>& vertical_stress,
+                                          double k0) const {
   const double g = gravity_.norm();
   for (std::size_t k = 0; k < s.size(); ++k) {
     const double height = g > 0 ? -gravity_.dot(s.x[k]) / g : s.x[k][dim - 1];
     const double depth = std::max(0.0, surface_level - height);
-    const double sv = -unit_weight * depth;
+    const double sv = -vertical_stress(depth);
     Tensor3 sigma = Tensor3::Zero();
     for (int d = 0; d < 3; ++d)
       sigma(d, d) = k0 * sv;
@@ -136,12 +147,14 @@ void SoilModel<dim>::extrapolate_to_walls(WallPhase<dim>& walls, const SoilPhase
   const long n = static_cast<long>(walls.size());
   const double tan_delta = std::tan(params_.wall_friction_angle * pi / 180.0);
   const double rho0 = params_.dry_density();
+  const bool mixture = !soil.grad_p.empty();
+  const double inv_grain = 1.0 / params_.grain_density;
 #pragma omp parallel for schedule(static)
   for (long iw = 0; iw < n; ++iw) {
     const auto w = static_cast<std::size_t>(iw);
     double sum_w = 0.0, sum_rho = 0.0;
     Tensor3 sum_sigma = Tensor3::Zero();
-    Vec<dim> sum_rho_r = Vec<dim>::Zero();
+    double sum_body_r = 0.0;
     Vec<dim> sum_v = Vec<dim>::Zero();
     for_each_neighbour(grid, soil_cells, walls.x[w], kernel.support2(),
                        [&](int js, const Vec<dim>& xws, double r2) {
@@ -150,7 +163,12 @@ void SoilModel<dim>::extrapolate_to_walls(WallPhase<dim>& walls, const SoilPhase
                          sum_w += wk;
                          sum_rho += soil.rho[s] * wk;
                          sum_sigma += wk * soil.stress[s];
-                         sum_rho_r += (soil.rho[s] * wk) * xws;
+                         // The body force on the skeleton per volume: rho_s g, less the
+                         // pore-pressure share (1 - n) grad p~ = rho_s grad p~ / rho~_s in a
+                         // mixture (the wall then carries the buoyant weight).
+                         const Vec<dim> body =
+                             mixture ? Vec<dim>(gravity_ - soil.grad_p[s] * inv_grain) : gravity_;
+                         sum_body_r += (soil.rho[s] * wk * body.dot(xws));
                          sum_v += wk * soil.v[s];
                        });
     const Vec<dim> n_w = walls.normal[w];
@@ -162,7 +180,7 @@ void SoilModel<dim>::extrapolate_to_walls(WallPhase<dim>& walls, const SoilPhase
       continue;
     }
     Tensor3 sigma = sum_sigma / sum_w;
-    const double weight = gravity_.dot(sum_rho_r) / sum_w; // rho g . (x_w - x_s) >= 0 below
+    const double weight = sum_body_r / sum_w; // rho g . (x_w - x_s) >= 0 below
     for (int d = 0; d < 3; ++d)
       sigma(d, d) -= weight;
     // Boundary condition on the wall's shear stress (in the wall frame n, t).
@@ -258,65 +276,66 @@ RateStatistics SoilModel<dim>::compute_rates(SoilPhase<dim>& s, const CellGrid<d
       Mat<dim> grad_v = Mat<dim>::Zero();
       double drho = 0.0;
 
-      for_each_neighbour(grid, soil_cells, xi, support2, [&](int jj, const Vec<dim>& xij, double r2) {
-        const auto j = static_cast<std::size_t>(jj);
-        if (j == i)
-          return;
-        double w, f;
-        kernel.w_and_f(r2, w, f);
-        const Vec<dim> gw = f * xij; // grad_i W_ij
-        const Vec<dim> gi = li * gw;
-        const double rhoj = s.rho[j];
-        const Vec<dim> vij = vi - s.v[j];
-        grad_v -= s.volume[j] * (vij * gi.transpose());
-        drho += s.m[j] * vij.dot(gw);
-        const double vx = vij.dot(xij);
-        double pi_ij = 0.0;
-        if (vx < 0.0) {
-          const double mu = h * vx / (r2 + eta2);
-          pi_ij = (-alpha * 0.5 * (ci + s.c[j]) * mu + beta * mu * mu) / (0.5 * (rhoi + rhoj));
-        }
-        const Mat<dim> sj = in_plane<dim>(s.stress[j]) / (rhoj * rhoj);
-        Vec<dim> term = si * gi + (kgc ? Vec<dim>(sj * (s.L[j] * gw)) : Vec<dim>(sj * gw)) -
-                        pi_ij * gw;
-        // The artificial stress acts only where a principal stress is tensile.
-        if (art && (s.tensile[i] || s.tensile[j])) {
-          const double fn = std::pow(w * inv_w_dx, n_exp);
-          term += fn * ((ri + s.art_stress[j]) * gw);
-        }
-        acc += s.m[j] * term;
-      });
+      for_each_neighbour(
+          grid, soil_cells, xi, support2, [&](int jj, const Vec<dim>& xij, double r2) {
+            const auto j = static_cast<std::size_t>(jj);
+            if (j == i)
+              return;
+            double w, f;
+            kernel.w_and_f(r2, w, f);
+            const Vec<dim> gw = f * xij; // grad_i W_ij
+            const Vec<dim> gi = li * gw;
+            const double rhoj = s.rho[j];
+            const Vec<dim> vij = vi - s.v[j];
+            grad_v -= s.volume[j] * (vij * gi.transpose());
+            drho += s.m[j] * vij.dot(gw);
+            const double vx = vij.dot(xij);
+            double pi_ij = 0.0;
+            if (vx < 0.0) {
+              const double mu = h * vx / (r2 + eta2);
+              pi_ij = (-alpha * 0.5 * (ci + s.c[j]) * mu + beta * mu * mu) / (0.5 * (rhoi + rhoj));
+            }
+            const Mat<dim> sj = in_plane<dim>(s.stress[j]) / (rhoj * rhoj);
+            Vec<dim> term =
+                si * gi + (kgc ? Vec<dim>(sj * (s.L[j] * gw)) : Vec<dim>(sj * gw)) - pi_ij * gw;
+            // The artificial stress acts only where a principal stress is tensile.
+            if (art && (s.tensile[i] || s.tensile[j])) {
+              const double fn = std::pow(w * inv_w_dx, n_exp);
+              term += fn * ((ri + s.art_stress[j]) * gw);
+            }
+            acc += s.m[j] * term;
+          });
 
       if (walls != nullptr) {
         const WallPhase<dim>& wl = *walls;
-        for_each_neighbour(grid, *wall_cells, xi, support2,
-                           [&](int jw, const Vec<dim>& xij, double r2) {
-                             const auto b = static_cast<std::size_t>(jw);
-                             const double f = kernel.f(std::sqrt(r2));
-                             const Vec<dim> gw = f * xij;
-                             const Vec<dim> gi = li * gw;
-                             const double rhob = wl.soil_rho[b];
-                             const double mb = rhob * wl.volume[b];
-                             const Vec<dim> vib = vi - wl.soil_v[b];
-                             grad_v -= wl.volume[b] * (vib * gi.transpose());
-                             // Only motion towards or away from the wall changes the
-                             // soil's density: sliding along the wall's dummy lattice would
-                             // otherwise pump density noise into the particles next to it.
-                             drho += mb * (vi - wl.v_wall[b]).dot(wl.normal[b]) *
-                                     wl.normal[b].dot(gw);
-                             const double vx = vib.dot(xij);
-                             double pi_ib = 0.0;
-                             if (vx < 0.0) {
-                               const double mu = h * vx / (r2 + eta2);
-                               pi_ib = (-alpha * ci * mu + beta * mu * mu) / (0.5 * (rhoi + rhob));
-                             }
-                             const Mat<dim> sb =
-                                 in_plane<dim>(wl.soil_stress[b]) / (rhob * rhob);
-                             acc += mb * ((si + sb) * gi - pi_ib * gw);
-                           });
+        for_each_neighbour(
+            grid, *wall_cells, xi, support2, [&](int jw, const Vec<dim>& xij, double r2) {
+              const auto b = static_cast<std::size_t>(jw);
+              const double f = kernel.f(std::sqrt(r2));
+              const Vec<dim> gw = f * xij;
+              const Vec<dim> gi = li * gw;
+              const double rhob = wl.soil_rho[b];
+              const double mb = rhob * wl.volume[b];
+              const Vec<dim> vib = vi - wl.soil_v[b];
+              grad_v -= wl.volume[b] * (vib * gi.transpose());
+              // Only motion towards or away from the wall changes the
+              // soil's density: sliding along the wall's dummy lattice would
+              // otherwise pump density noise into the particles next to it.
+              drho += mb * (vi - wl.v_wall[b]).dot(wl.normal[b]) * wl.normal[b].dot(gw);
+              const double vx = vib.dot(xij);
+              double pi_ib = 0.0;
+              if (vx < 0.0) {
+                const double mu = h * vx / (r2 + eta2);
+                pi_ib = (-alpha * ci * mu + beta * mu * mu) / (0.5 * (rhoi + rhob));
+              }
+              const Mat<dim> sb = in_plane<dim>(wl.soil_stress[b]) / (rhob * rhob);
+              acc += mb * ((si + sb) * gi - pi_ib * gw);
+            });
       }
 
       acc += gravity_;
+      if (!s.a_ext.empty())
+        acc += s.a_ext[i];
       if (damping > 0)
         acc -= (damping * ci / h) * vi;
       s.a[i] = acc;

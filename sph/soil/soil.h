@@ -24,6 +24,7 @@
 /// walls the wall shear stress sigma_nt is removed, on friction walls it is capped at
 /// tan(delta) max(0, -sigma_nn) (Coulomb, delta = Soil/wall_friction_angle).
 
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -46,16 +47,16 @@ enum class EarthPressure { jaky, elastic, value };
 struct SoilParameters {
   double grain_density = 2704.0; ///< rho~_s, density of the soil grains [kg/m^3]
   double porosity = 0.422;       ///< n0, initial porosity [-]; the dry density is (1 - n0) rho~_s
-  DruckerPragerParameters constitutive; ///< E, nu, phi, psi, c, matching (same section)
-  double artificial_viscosity = 0.1;    ///< Monaghan alpha [-]
-  double artificial_viscosity_beta = 0.0; ///< Monaghan beta [-]
-  double artificial_stress = 0.5;       ///< eps of the artificial stress (Gray et al. 2001) [-]
+  DruckerPragerParameters constitutive;     ///< E, nu, phi, psi, c, matching (same section)
+  double artificial_viscosity = 0.1;        ///< Monaghan alpha [-]
+  double artificial_viscosity_beta = 0.0;   ///< Monaghan beta [-]
+  double artificial_stress = 0.5;           ///< eps of the artificial stress (Gray et al. 2001) [-]
   double artificial_stress_exponent = 2.55; ///< n of f_ij^n [-]
-  bool gradient_correction = true;      ///< kernel gradient correction
-  double damping = 0.0;                 ///< velocity damping xi: a -= xi (c/h) v [-]
-  double wall_friction_angle = 0.0;     ///< delta of friction walls [deg]
+  bool gradient_correction = true;          ///< kernel gradient correction
+  double damping = 0.0;                     ///< velocity damping xi: a -= xi (c/h) v [-]
+  double wall_friction_angle = 0.0;         ///< delta of friction walls [deg]
   EarthPressure earth_pressure = EarthPressure::jaky; ///< initial K0
-  double k0 = 0.5;                      ///< K0 when earth_pressure = value [-]
+  double k0 = 0.5;                                    ///< K0 when earth_pressure = value [-]
 
   void declare(ParameterVisitor& v);
   /// Re-checks the ranges (for structs filled in code); throws InputError.
@@ -69,17 +70,25 @@ struct SoilParameters {
 /// The soil particles: the common arrays plus stress and plastic state.
 template <int dim>
 struct SoilPhase : ParticleArrays<dim> {
-  std::vector<Tensor3> stress;      ///< effective stress at the integer level (predicted) [Pa]
-  std::vector<Tensor3> stress_half; ///< effective stress at the half level [Pa]
-  std::vector<Tensor3> stress_rate; ///< rate of the last stress update [Pa/s]
+  std::vector<Tensor3> stress;        ///< effective stress at the integer level (predicted) [Pa]
+  std::vector<Tensor3> stress_half;   ///< effective stress at the half level [Pa]
+  std::vector<Tensor3> stress_rate;   ///< rate of the last stress update [Pa/s]
   std::vector<double> plastic_strain; ///< equivalent plastic strain [-]
-  std::vector<Vec<dim>> x0;         ///< initial position [m]
-  std::vector<Mat<dim>> grad_v;     ///< velocity gradient (scratch) [1/s]
-  std::vector<Mat<dim>> L;          ///< kernel gradient correction (scratch)
-  std::vector<double> volume;       ///< m / rho (scratch)
-  std::vector<Mat<dim>> art_stress; ///< artificial stress R (scratch)
-  std::vector<char> tensile;        ///< whether R != 0 (scratch)
-  std::vector<double> c;            ///< P-wave speed (scratch) [m/s]
+  std::vector<Vec<dim>> x0;           ///< initial position [m]
+  std::vector<Mat<dim>> grad_v;       ///< velocity gradient (scratch) [1/s]
+  std::vector<Mat<dim>> L;            ///< kernel gradient correction (scratch)
+  std::vector<double> volume;         ///< m / rho (scratch)
+  std::vector<Mat<dim>> art_stress;   ///< artificial stress R (scratch)
+  std::vector<char> tensile;          ///< whether R != 0 (scratch)
+  std::vector<double> c;              ///< P-wave speed (scratch) [m/s]
+  // ---- mixture only (empty otherwise; sph/mixture/mixture.h) ----
+  std::vector<double> pore_pressure; ///< pore water pressure interpolated at the particle [Pa]
+  std::vector<double> epwp;          ///< excess pore water pressure [Pa]
+  std::vector<double> porosity;      ///< 1 - rho / rho~_s [-]
+  std::vector<Vec<dim>> grad_p;      ///< pore pressure gradient [Pa/m]
+  std::vector<Vec<dim>> a_drag;      ///< drag acceleration of the last step [m/s^2]
+  // ---- a scene's external load (empty unless a scene sets it) ----
+  std::vector<Vec<dim>> a_ext; ///< external acceleration (a surcharge) [m/s^2]
 
   template <class F>
   void for_each_array(F&& f) {
@@ -95,10 +104,22 @@ struct SoilPhase : ParticleArrays<dim> {
     f("artificial_stress", art_stress, kScratch);
     f("tensile", tensile, kScratch);
     f("sound_speed", c, kScratch);
+    f("pore_pressure", pore_pressure, kOutput);
+    f("excess_pore_pressure", epwp, kOutput);
+    f("porosity", porosity, kOutput);
+    f("pore_pressure_gradient", grad_p, kScratch);
+    f("drag_acceleration", a_drag, kState);
+    f("external_acceleration", a_ext, kState);
   }
-  /// Sizes the per-particle arrays that ParticleArrays::push_back does not.
-  void resize_fields() {
+  /// Sizes the per-particle arrays that ParticleArrays::push_back does not (the mixture fields
+  /// only when `mixture`).
+  void resize_fields(bool mixture = false) {
     const std::size_t n = this->size();
+    const std::size_t m = mixture ? n : 0;
+    pore_pressure.resize(m, 0.0);
+    epwp.resize(m, 0.0);
+    porosity.resize(m, 0.0);
+    grad_p.resize(m, Vec<dim>::Zero());
     stress.resize(n, Tensor3::Zero());
     stress_half.resize(n, Tensor3::Zero());
     stress_rate.resize(n, Tensor3::Zero());
@@ -136,6 +157,10 @@ public:
   /// sigma_h = k0 sigma_v (tension positive); `unit_weight` is the effective one [N/m^3].
   void set_geostatic_stress(SoilPhase<dim>& s, double surface_level, double unit_weight,
                             double k0) const;
+  /// The same with the vertical effective stress given as a function of depth (>= 0) [Pa,
+  /// compression positive], e.g. for a soil under weakly compressible water.
+  void set_geostatic_stress(SoilPhase<dim>& s, double surface_level,
+                            const std::function<double(double)>& vertical_stress, double k0) const;
 
   /// Effective stress, density and strain-rate velocity of every wall dummy (file comment).
   void extrapolate_to_walls(WallPhase<dim>& walls, const SoilPhase<dim>& soil,

@@ -36,15 +36,18 @@ ParticleSystem<dim>::ParticleSystem(double dx, const KernelParameters& kernel,
 
 template <int dim>
 void ParticleSystem<dim>::initialise() {
+  const bool porous = mixture && water && soil;
+  if (mixture && !porous)
+    throw std::logic_error("ParticleSystem: a mixture needs a water and a soil phase");
   if (water)
-    water->resize_fields();
+    water->resize_fields(porous);
   if (water && !water_model)
     throw std::logic_error("ParticleSystem: a water phase needs a water model");
   if (soil && !soil_model)
     throw std::logic_error("ParticleSystem: a soil phase needs a soil model");
   if (soil) {
     const bool fresh = soil->stress.size() != soil->size();
-    soil->resize_fields();
+    soil->resize_fields(porous);
     if (fresh)
       for (std::size_t k = 0; k < soil->size(); ++k)
         soil->x0[k] = soil->x[k];
@@ -118,6 +121,8 @@ void ParticleSystem<dim>::update_neighbours() {
 template <int dim>
 const SystemRates& ParticleSystem<dim>::compute_rates() {
   const auto t0 = Clock::now();
+  if (mixture)
+    mixture->update_porosity(*water, walls.get(), *soil, grid_, water_cells_, soil_cells_, kernel_);
   if (water) {
     const int shepard = water_model->parameters().shepard_interval;
     if (shepard > 0 && step_ > 0 && step_ % shepard == 0)
@@ -128,12 +133,17 @@ const SystemRates& ParticleSystem<dim>::compute_rates() {
     rates_.water = water_model->compute_rates(*water, grid_, water_cells_, walls.get(),
                                               walls ? &wall_cells_ : nullptr, kernel_);
   }
+  if (mixture)
+    mixture->compute_pore_pressure(*soil, *water, walls.get(), grid_, water_cells_, soil_cells_,
+                                   walls ? &wall_cells_ : nullptr, kernel_, *water_model);
   if (soil) {
     if (walls)
       soil_model->extrapolate_to_walls(*walls, *soil, grid_, soil_cells_, kernel_);
     rates_.soil = soil_model->compute_rates(*soil, grid_, soil_cells_, walls.get(),
                                             walls ? &wall_cells_ : nullptr, kernel_);
   }
+  if (mixture)
+    mixture->add_interaction(*soil, *water);
   timers_.interactions += seconds_since(t0);
   return rates_;
 }
@@ -164,6 +174,9 @@ std::vector<TimeStepLimit> ParticleSystem<dim>::time_step_limits() const {
       limits.push_back({"soil_force", time_params_.force_factor * std::sqrt(h / r.max_acceleration),
                         "soil", r.max_acceleration_particle});
   }
+  if (mixture && mixture->parameters().drag == DragIntegration::explicit_)
+    limits.push_back(
+        {"drag", mixture->parameters().drag_factor * mixture->relaxation_time(), "", -1});
   return limits;
 }
 
@@ -180,12 +193,18 @@ template <int dim>
 void ParticleSystem<dim>::integrate(double dt, const std::string& criterion) {
   const auto t0 = Clock::now();
   dt_criterion_ = criterion;
-  if (water)
-    leapfrog_update(*water, dt_prev_, dt);
-  if (soil) {
+  if (soil)
     soil_model->update_stress(*soil, dt_prev_, dt);
-    leapfrog_update(*soil, dt_prev_, dt);
-  }
+  if (water)
+    leapfrog_kick(*water, dt_prev_, dt);
+  if (soil)
+    leapfrog_kick(*soil, dt_prev_, dt);
+  if (mixture)
+    mixture->solve_drag(*soil, *water, 0.5 * (dt_prev_ + dt));
+  if (water)
+    leapfrog_drift(*water, dt);
+  if (soil)
+    leapfrog_drift(*soil, dt);
   time_ += dt;
   dt_prev_ = dt;
   ++step_;
@@ -220,12 +239,12 @@ std::string ParticleSystem<dim>::describe(const std::string& phase, int particle
 template <int dim>
 void ParticleSystem<dim>::check_state() const {
   const auto t0 = Clock::now();
-  const auto check = [&](const auto& p, const std::string& name, double rho0) {
+  const auto check = [&](const auto& p, const std::string& name, double rho0, const auto& density) {
     const long n = static_cast<long>(p.size());
     long bad = n;
     const auto is_bad = [&](std::size_t k) {
       const bool finite = p.x[k].allFinite() && p.v[k].allFinite() && std::isfinite(p.rho[k]);
-      const double ratio = p.rho[k] / rho0;
+      const double ratio = density(k) / rho0;
       bool outside = false;
       for (int d = 0; d < dim; ++d)
         outside = outside || p.x[k][d] < domain_.lower[d] || p.x[k][d] > domain_.upper[d];
@@ -241,8 +260,8 @@ void ParticleSystem<dim>::check_state() const {
     std::string cause;
     if (!(p.x[k].allFinite() && p.v[k].allFinite() && std::isfinite(p.rho[k])))
       cause = "non-finite position, velocity or density";
-    else if (!(p.rho[k] / rho0 > 0.2 && p.rho[k] / rho0 < 5.0))
-      cause = "density ratio rho/rho0 = " + format_real(p.rho[k] / rho0) + " outside (0.2, 5)";
+    else if (!(density(k) / rho0 > 0.2 && density(k) / rho0 < 5.0))
+      cause = "density ratio rho/rho0 = " + format_real(density(k) / rho0) + " outside (0.2, 5)";
     else
       cause = "particle left the domain";
     throw InstabilityError(
@@ -251,10 +270,13 @@ void ParticleSystem<dim>::check_state() const {
         (dt_criterion_.empty() ? std::string() : " set by the '" + dt_criterion_ + "' criterion") +
         "): " + cause + " at " + describe(name, static_cast<int>(bad)) + ".");
   };
+  // Water: the intrinsic density (in a mixture the apparent one is n rho~).
   if (water)
-    check(*water, "water", water_model->eos().rho0());
+    check(*water, "water", water_model->eos().rho0(),
+          [&](std::size_t k) { return water->intrinsic_density(k); });
   if (soil)
-    check(*soil, "soil", soil_model->parameters().dry_density());
+    check(*soil, "soil", soil_model->parameters().dry_density(),
+          [&](std::size_t k) { return soil->rho[k]; });
   timers_.integration += seconds_since(t0);
 }
 

@@ -17,6 +17,7 @@
 #include "sph/boundary/walls.h"
 #include "sph/core/kernel.h"
 #include "sph/core/neighbour_search.h"
+#include "sph/mixture/mixture.h"
 #include "sph/soil/soil.h"
 #include "sph/solver/time_step.h"
 #include "sph/water/water.h"
@@ -57,6 +58,8 @@ public:
   std::unique_ptr<WallPhase<dim>> walls;
   std::unique_ptr<SoilPhase<dim>> soil;
   std::unique_ptr<SoilModel<dim>> soil_model;
+  /// The soil–water coupling; a scene with both phases and this model is a saturated mixture.
+  std::unique_ptr<MixtureModel<dim>> mixture;
 
   /// Sizes the per-particle fields, sorts the walls, evaluates the rates once and checks a
   /// user-fixed step against the stable limit (InputError if it is above).  Call once after the

@@ -73,21 +73,40 @@ TimeStepChoice choose_time_step(const TimeSteppingParameters& params,
 }
 
 template <int dim>
-void leapfrog_update(ParticleArrays<dim>& p, double dt_prev, double dt) {
+void leapfrog_kick(ParticleArrays<dim>& p, double dt_prev, double dt) {
   const double kick = 0.5 * (dt_prev + dt);
-  const double half = 0.5 * dt;
   const long n = static_cast<long>(p.size());
 #pragma omp parallel for schedule(static)
   for (long ii = 0; ii < n; ++ii) {
     const auto i = static_cast<std::size_t>(ii);
     p.v_half[i] += kick * p.a[i];
     p.rho_half[i] += kick * p.drho[i];
+  }
+}
+
+template <int dim>
+void leapfrog_drift(ParticleArrays<dim>& p, double dt) {
+  const double half = 0.5 * dt;
+  const long n = static_cast<long>(p.size());
+#pragma omp parallel for schedule(static)
+  for (long ii = 0; ii < n; ++ii) {
+    const auto i = static_cast<std::size_t>(ii);
     p.x[i] += dt * p.v_half[i];
     p.v[i] = p.v_half[i] + half * p.a[i];
     p.rho[i] = p.rho_half[i] + half * p.drho[i];
   }
 }
 
+template <int dim>
+void leapfrog_update(ParticleArrays<dim>& p, double dt_prev, double dt) {
+  leapfrog_kick(p, dt_prev, dt);
+  leapfrog_drift(p, dt);
+}
+
+template void leapfrog_kick(ParticleArrays<2>&, double, double);
+template void leapfrog_kick(ParticleArrays<3>&, double, double);
+template void leapfrog_drift(ParticleArrays<2>&, double);
+template void leapfrog_drift(ParticleArrays<3>&, double);
 template void leapfrog_update(ParticleArrays<2>&, double, double);
 template void leapfrog_update(ParticleArrays<3>&, double, double);
 

@@ -64,7 +64,17 @@ TimeStepChoice choose_time_step(const TimeSteppingParameters& params,
                                 const std::vector<TimeStepLimit>& limits,
                                 const std::function<std::string(const TimeStepLimit&)>& describe);
 
-/// The leapfrog kick-drift-predict of the common arrays (see the file comment).
+/// The leapfrog kick of the common arrays: v_half and rho_half advance by (dt_prev + dt)/2 with
+/// the rates a and drho.
+template <int dim>
+void leapfrog_kick(ParticleArrays<dim>& p, double dt_prev, double dt);
+
+/// The leapfrog drift and prediction: x advances by dt v_half; v and rho are predicted at the
+/// next integer level with the rates a and drho.
+template <int dim>
+void leapfrog_drift(ParticleArrays<dim>& p, double dt);
+
+/// Kick, then drift (see the file comment).
 template <int dim>
 void leapfrog_update(ParticleArrays<dim>& p, double dt_prev, double dt);
 

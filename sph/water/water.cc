@@ -117,18 +117,23 @@ double WaterModel<dim>::hydrostatic_density(const Vec<dim>& x) const {
 
 template <int dim>
 void WaterModel<dim>::update_pressure(WaterPhase<dim>& w) const {
-  const long n = static_cast<long>(w.size());
+  const long np = static_cast<long>(w.size());
   const bool fourtakas = params_.density_diffusion == DensityDiffusion::fourtakas;
+  const bool porous = !w.n.empty();
 #pragma omp parallel for schedule(static)
-  for (long i = 0; i < n; ++i) {
+  for (long i = 0; i < np; ++i) {
     const auto k = static_cast<std::size_t>(i);
-    const double rho = w.rho[k];
-    const double p = eos_.pressure(rho);
+    const double n = porous ? w.n[k] : 1.0;
+    const double rho_i = w.rho[k] / n; // intrinsic density
+    const double p = eos_.pressure(rho_i);
     w.p[k] = p;
-    w.c[k] = eos_.sound_speed(rho);
-    w.p_rho2[k] = p / (rho * rho);
-    if (fourtakas)
-      w.rho_h[k] = hydrostatic_density(w.x[k]);
+    w.c[k] = eos_.sound_speed(rho_i);
+    w.p_rho2[k] = p * n / (w.rho[k] * w.rho[k]);
+    // The delta-SPH term diffuses the intrinsic density (less its hydrostatic part): diffusing
+    // the apparent density n rho~ would smear the porosity jump at a soil surface.
+    w.rho_diff[k] = fourtakas ? rho_i - hydrostatic_density(w.x[k]) : rho_i;
+    if (porous)
+      w.epwp[k] = p - hydrostatic_pressure(w.x[k]);
   }
 }
 
@@ -145,7 +150,6 @@ RateStatistics WaterModel<dim>::compute_rates(WaterPhase<dim>& w, const CellGrid
   const double alpha = params_.artificial_viscosity;
   const double nu4 = 4.0 * params_.dynamic_viscosity / params_.reference_density;
   const bool diffusion = params_.density_diffusion != DensityDiffusion::none && params_.delta > 0;
-  const bool fourtakas = params_.density_diffusion == DensityDiffusion::fourtakas;
   const double ddt = 2.0 * params_.delta * h * params_.sound_speed;
 
   const Vec<dim>* x = w.x.data();
@@ -154,7 +158,8 @@ RateStatistics WaterModel<dim>::compute_rates(WaterPhase<dim>& w, const CellGrid
   const double* rho = w.rho.data();
   const double* prho2 = w.p_rho2.data();
   const double* c = w.c.data();
-  const double* rho_h = w.rho_h.data();
+  const double* rho_diff = w.rho_diff.data();
+  const bool porous = !w.n.empty();
 
   const bool kgc = params_.gradient_correction;
   if (kgc)
@@ -173,7 +178,8 @@ RateStatistics WaterModel<dim>::compute_rates(WaterPhase<dim>& w, const CellGrid
       const double rhoa = rho[a];
       const double pa = prho2[a];
       const double ca = c[a];
-      const double rha = fourtakas ? rhoa - rho_h[a] : rhoa;
+      const double rha = rho_diff[a];
+      const double ddt_a = porous ? ddt * w.n[a] : ddt; // d(n rho~) = n d(rho~) at fixed n
       const Mat<dim> La = kgc ? L[a] : Mat<dim>::Identity();
       Vec<dim> acc = Vec<dim>::Zero();
       double drho = 0.0;
@@ -190,10 +196,8 @@ RateStatistics WaterModel<dim>::compute_rates(WaterPhase<dim>& w, const CellGrid
             const double mb = m[b];
             const double rhob = rho[b];
             drho += mb * vx * f;
-            if (diffusion) {
-              const double rhb = fourtakas ? rhob - rho_h[b] : rhob;
-              drho += ddt * (mb / rhob) * (rha - rhb) * f * r2 * inv_r2e;
-            }
+            if (diffusion)
+              drho += ddt_a * (mb / rhob) * (rha - rho_diff[b]) * f * r2 * inv_r2e;
             double pi = 0.0;
             if (vx < 0.0) {
               const double mu = h * vx * inv_r2e;
@@ -233,6 +237,8 @@ RateStatistics WaterModel<dim>::compute_rates(WaterPhase<dim>& w, const CellGrid
       }
 
       acc += gravity_;
+      if (porous) // + p~ grad(n) / rho (eq 19), grad n from the soil (sph/mixture)
+        acc += (w.p[a] / rhoa) * w.grad_n[a];
       w.a[a] = acc;
       w.drho[a] = drho;
 

@@ -96,12 +96,18 @@ private:
 /// The water particles: the common arrays plus pressure and the per-step scratch arrays.
 template <int dim>
 struct WaterPhase : ParticleArrays<dim> {
-  std::vector<double> p;      ///< pressure [Pa] (from the EOS at the integer level)
-  std::vector<double> c;      ///< speed of sound [m/s] (scratch)
-  std::vector<double> p_rho2; ///< p / rho^2 (scratch)
-  std::vector<double> rho_h;  ///< hydrostatic density for the density diffusion (scratch)
-  std::vector<Mat<dim>> L;    ///< kernel gradient correction matrix (scratch, only if used)
-  std::vector<double> volume; ///< m / rho (scratch, only with the gradient correction)
+  std::vector<double> p;        ///< pressure [Pa] (from the EOS at the integer level); in a
+                                ///< mixture the pore water pressure of the intrinsic density
+  std::vector<double> c;        ///< speed of sound [m/s] (scratch)
+  std::vector<double> p_rho2;   ///< p n / rho^2 (scratch; n = 1 in pure water)
+  std::vector<double> rho_diff; ///< the density the delta-SPH term diffuses (scratch)
+  std::vector<Mat<dim>> L;      ///< kernel gradient correction matrix (scratch, only if used)
+  std::vector<double> volume;   ///< m / rho (scratch, only with the gradient correction)
+  // ---- mixture only (empty otherwise): rho is the apparent density n rho~ ----
+  std::vector<double> n;        ///< porosity, interpolated from the soil (eq 15) [-]
+  std::vector<Vec<dim>> grad_n; ///< gradient of the porosity (scratch) [1/m]
+  std::vector<double> epwp;     ///< excess pore water pressure p - p_hydrostatic [Pa]
+  std::vector<Vec<dim>> a_drag; ///< drag acceleration of the last step [m/s^2]
 
   template <class F>
   void for_each_array(F&& f) {
@@ -109,18 +115,33 @@ struct WaterPhase : ParticleArrays<dim> {
     f("pressure", p, kOutput);
     f("sound_speed", c, kScratch);
     f("p_over_rho2", p_rho2, kScratch);
-    f("hydrostatic_density", rho_h, kScratch);
+    f("diffused_density", rho_diff, kScratch);
     f("gradient_correction", L, kScratch);
     f("volume", volume, kScratch);
+    f("porosity", n, kOutput);
+    f("porosity_gradient", grad_n, kScratch);
+    f("excess_pore_pressure", epwp, kOutput);
+    f("drag_acceleration", a_drag, kState);
   }
-  /// Sizes the per-particle arrays that are not part of ParticleArrays::push_back.
-  void resize_fields() {
-    const std::size_t n = this->size();
-    p.resize(n, 0.0);
-    c.resize(n, 0.0);
-    p_rho2.resize(n, 0.0);
-    rho_h.resize(n, 0.0);
-    L.resize(n, Mat<dim>::Identity());
+  /// Sizes the per-particle arrays that are not part of ParticleArrays::push_back; the
+  /// mixture fields only when `porous`.
+  void resize_fields(bool porous = false) {
+    const std::size_t n_p = this->size();
+    p.resize(n_p, 0.0);
+    c.resize(n_p, 0.0);
+    p_rho2.resize(n_p, 0.0);
+    rho_diff.resize(n_p, 0.0);
+    L.resize(n_p, Mat<dim>::Identity());
+    const std::size_t m = porous ? n_p : 0;
+    n.resize(m, 1.0);
+    grad_n.resize(m, Vec<dim>::Zero());
+    epwp.resize(m, 0.0);
+  }
+  /// Whether the phase is the pore water of a mixture (it has a porosity field).
+  bool porous() const { return !n.empty(); }
+  /// Intrinsic density rho / n of particle k.
+  double intrinsic_density(std::size_t k) const {
+    return n.empty() ? this->rho[k] : this->rho[k] / n[k];
   }
 };
 

@@ -1,0 +1,224 @@
+// FemStructure (coupling/structure.h): the deal.II caisson wall carried by the frame.  The only
+// file of the Structure implementations that includes deal.II headers.
+#include <deal.II/grid/tria.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <limits>
+#include <stdexcept>
+
+#include "common/error.h"
+#include "common/files.h"
+#include "coupling/structure.h"
+#include "fem/elastic_structure.h"
+#include "fem/geometry.h"
+
+namespace caisson::coupling {
+
+/// The deal.II state of a FemStructure.  Member order matters: the triangulation outlives the
+/// ElasticStructure that refers to it.
+struct FemStructure::Impl {
+  Impl(const FemStructureParameters& p, const fem::CaissonWallGeometry& g,
+       const FrameMotionParameters& m)
+      : parameters(p)
+      , geometry(g)
+      , frame(m, g) {}
+
+  FemStructureParameters parameters;
+  fem::CaissonWallGeometry geometry;
+  FrameMotion frame;
+  dealii::Triangulation<2> triangulation;
+  std::unique_ptr<fem::ElasticStructure<2>> elastic;
+  std::unique_ptr<ForceMapping> force_mapping;
+  std::unique_ptr<DisplacementMapping> displacement_mapping;
+
+  std::vector<double> u;    ///< FE displacement at the polyline vertices, frame-relative [m]
+  std::vector<double> rate; ///< (u_k - u_{k-1}) / (t_k - t_{k-1}) of the last solve [m/s]
+  double last_solve_time = 0.0;
+  long n_calls = 0;
+  long n_solves = 0;
+
+  std::vector<double> reference_points; ///< contact points in the reference configuration
+  std::vector<double> frame_forces;     ///< contact forces in the structure frame
+  std::vector<double> step_tractions;   ///< tractions of the current call's load
+  std::vector<double> traction_sum;     ///< sum of the loads since the last solve
+  int n_loads = 0;
+  std::vector<double> tractions; ///< the load of the last solve
+
+  std::size_t tip_vertex = 0; ///< polyline vertex at the blade tip (x_outer, 0)
+  std::vector<double> section_heights;
+  long n_outputs = 0;
+  CsvWriter sections_csv;
+  std::string sections_path;
+
+  /// Tractions of the current contact load into step_tractions.
+  void map_current_load() {
+    const std::size_t n = 2 * elastic->interface_quadrature().size();
+    if (reference_points.empty()) {
+      step_tractions.assign(n, 0.0);
+      return;
+    }
+    force_mapping->build(reference_points);
+    force_mapping->apply(frame_forces, step_tractions);
+  }
+};
+
+FemStructure::FemStructure(const FemStructureParameters& parameters,
+                           const fem::ElasticParameters& elastic,
+                           const fem::CaissonWallGeometry& geometry,
+                           const FrameMotionParameters& motion, const double particle_spacing) {
+  parameters.check();
+  if (!(particle_spacing > 0) || !std::isfinite(particle_spacing))
+    throw std::invalid_argument(
+        "FemStructure: particle_spacing = " + format_real(particle_spacing) + " must be positive");
+  impl_ = std::make_unique<Impl>(parameters, geometry, motion);
+  Impl& d = *impl_;
+  fem::make_caisson_wall(d.triangulation, geometry);
+  d.elastic = std::make_unique<fem::ElasticStructure<2>>(
+      d.triangulation, elastic, std::vector<dealii::types::boundary_id>{0, 1, 2, 3});
+  d.elastic->add_dirichlet_boundary(4);
+  d.elastic->setup_system();
+  d.elastic->assemble_system();
+  d.elastic->solve(); // the self-weight state: the start of the coupled run
+  d.n_solves = 1;
+  d.u = d.elastic->interface_displacements();
+  d.rate.assign(d.u.size(), 0.0);
+  d.last_solve_time = d.frame.time();
+  d.tractions.assign(2 * d.elastic->interface_quadrature().size(), 0.0);
+  d.traction_sum = d.tractions;
+
+  ForceMappingParameters mapping;
+  mapping.spreading_length = parameters.spreading_factor * particle_spacing;
+  d.force_mapping = std::make_unique<ForceMapping>(d.elastic->interface_quadrature(), mapping);
+  const InterfacePolyline& polyline = d.elastic->interface_polyline();
+  d.displacement_mapping =
+      std::make_unique<DisplacementMapping>(polyline, PolylineOrientation::structure_on_left);
+
+  double best = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < polyline.n_vertices(); ++i) {
+    const double dist =
+        std::hypot(polyline.points[2 * i] - geometry.x_outer, polyline.points[2 * i + 1]);
+    if (dist < best) {
+      best = dist;
+      d.tip_vertex = i;
+    }
+  }
+  for (int k = 1; k * parameters.section_spacing < geometry.height * (1 - 1e-9); ++k)
+    d.section_heights.push_back(k * parameters.section_spacing);
+
+  d.displacement_mapping->update(d.u, d.rate, d.frame.motion(), surface_);
+}
+
+FemStructure::~FemStructure() = default;
+
+const RigidMotion& FemStructure::motion() const {
+  return impl_->frame.motion();
+}
+const FrameMotion& FemStructure::frame() const {
+  return impl_->frame;
+}
+const fem::ElasticStructure<2>& FemStructure::elastic_structure() const {
+  return *impl_->elastic;
+}
+const ForceMapping& FemStructure::force_mapping() const {
+  return *impl_->force_mapping;
+}
+const DisplacementMapping& FemStructure::displacement_mapping() const {
+  return *impl_->displacement_mapping;
+}
+const std::vector<double>& FemStructure::interface_displacements() const {
+  return impl_->u;
+}
+long FemStructure::n_solves() const {
+  return impl_->n_solves;
+}
+const std::vector<double>& FemStructure::last_tractions() const {
+  return impl_->tractions;
+}
+
+void FemStructure::set_contact_forces(const std::vector<double>& points,
+                                      const std::vector<double>& forces) {
+  check_contact_forces(points, forces);
+  Impl& d = *impl_;
+  resultant_ = resultant(points, forces, reference_point());
+  const RigidMotion& m = d.frame.motion();
+  const std::size_t n = points.size() / 2;
+  d.reference_points.resize(points.size());
+  for (std::size_t k = 0; k < n; ++k) {
+    const std::array<double, 2> p{points[2 * k], points[2 * k + 1]};
+    const SurfacePoint sp = closest_point(surface_, p);
+    const std::array<double, 2> x = surface_.point(sp.segment, sp.xi);
+    const std::array<double, 2> X = d.displacement_mapping->reference_point(sp.segment, sp.xi);
+    const std::array<double, 2> offset = m.to_frame({p[0] - x[0], p[1] - x[1]});
+    d.reference_points[2 * k] = X[0] + offset[0];
+    d.reference_points[2 * k + 1] = X[1] + offset[1];
+  }
+  d.frame_forces = vectors_to_frame(m, forces);
+}
+
+void FemStructure::advance(const double t, const double dt) {
+  Impl& d = *impl_;
+  d.frame.advance(t, dt, resultant_.force[1]);
+  const bool solve_now = d.n_calls % d.parameters.solve_every == 0;
+  ++d.n_calls;
+  if (d.parameters.average_loads || solve_now) {
+    d.map_current_load();
+    for (std::size_t i = 0; i < d.traction_sum.size(); ++i)
+      d.traction_sum[i] += d.step_tractions[i];
+    ++d.n_loads;
+  }
+  if (solve_now) {
+    const double scale = 1.0 / d.n_loads;
+    for (std::size_t i = 0; i < d.tractions.size(); ++i)
+      d.tractions[i] = d.traction_sum[i] * scale;
+    std::fill(d.traction_sum.begin(), d.traction_sum.end(), 0.0);
+    d.n_loads = 0;
+    d.elastic->set_interface_tractions(d.tractions);
+    d.elastic->solve();
+    ++d.n_solves;
+    std::vector<double> u = d.elastic->interface_displacements();
+    const double interval = d.frame.time() - d.last_solve_time;
+    for (std::size_t i = 0; i < u.size(); ++i)
+      d.rate[i] = interval > 0 ? (u[i] - d.u[i]) / interval : 0.0;
+    d.u = std::move(u);
+    d.last_solve_time = d.frame.time();
+  }
+  d.displacement_mapping->update(d.u, d.rate, d.frame.motion(), surface_);
+}
+
+std::vector<std::pair<std::string, double>> FemStructure::figures() const {
+  const Impl& d = *impl_;
+  auto f = Structure::figures();
+  double u_max = 0.0;
+  for (std::size_t i = 0; 2 * i < d.u.size(); ++i)
+    u_max = std::max(u_max, std::hypot(d.u[2 * i], d.u[2 * i + 1]));
+  f.emplace_back("tip_displacement_x", d.u[2 * d.tip_vertex]);
+  f.emplace_back("tip_displacement_y", d.u[2 * d.tip_vertex + 1]);
+  f.emplace_back("max_displacement", u_max);
+  f.emplace_back("max_von_mises", d.elastic->max_von_mises_stress());
+  f.emplace_back("fe_solves", static_cast<double>(d.n_solves));
+  f.emplace_back("last_solve_seconds", d.elastic->last_solve_seconds());
+  return f;
+}
+
+void FemStructure::write_output(const std::string& dir, const long step, const double time) {
+  Impl& d = *impl_;
+  Structure::write_output(dir, step, time);
+  if (d.parameters.output_every > 0 && d.n_outputs % d.parameters.output_every == 0)
+    d.elastic->output_results(dir, static_cast<unsigned int>(step), time);
+  ++d.n_outputs;
+
+  const std::string path = (std::filesystem::path(dir) / "structure_sections.csv").string();
+  if (path != d.sections_path || !d.sections_csv.is_open()) {
+    d.sections_csv = CsvWriter(path, {"time", "step", "height", "x_min", "x_max", "normal_force",
+                                      "shear_force", "bending_moment"});
+    d.sections_path = path;
+  }
+  for (const fem::SectionResultant& s : d.elastic->section_resultants(d.section_heights))
+    d.sections_csv.row({format_real(time), std::to_string(step), format_real(s.height),
+                        format_real(s.x_min), format_real(s.x_max), format_real(s.normal_force),
+                        format_real(s.shear_force), format_real(s.bending_moment)});
+}
+
+} // namespace caisson::coupling

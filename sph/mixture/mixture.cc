@@ -1,0 +1,422 @@
+#include "sph/mixture/mixture.h"
+
+#include <omp.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <string>
+
+#include "common/error.h"
+#include "sph/boundary/walls.h"
+
+namespace caisson::sph {
+
+void MixtureParameters::declare(ParameterVisitor& v) {
+  v.real("hydraulic_conductivity", hydraulic_conductivity, "m/s", Range::positive(),
+         "Hydraulic conductivity k of the soil (Darcy drag, eq 7)");
+  v.choice("drag", drag,
+           {{"implicit", DragIntegration::implicit}, {"explicit", DragIntegration::explicit_}},
+           "Drag integration: implicit (stable for any step) or explicit (the paper's; limits "
+           "the step by the drag relaxation time)");
+  v.real("solver_tolerance", solver_tolerance, "-", Range::open(0.0, 1e-2),
+         "Relative residual of the implicit drag solve");
+  v.integer("max_iterations", max_iterations, Range::closed(1, 1e6),
+            "Largest number of iterations of the implicit drag solve");
+  v.real("min_porosity", min_porosity, "-", Range::open(0.0, 1.0),
+         "Lower bound of the porosity interpolated at the water particles");
+  v.real("drag_factor", drag_factor, "-", Range::open_closed(0.0, 2.0),
+         "Explicit drag: dt <= factor * min(m / sum K)");
+}
+
+void MixtureParameters::check() const {
+  if (!Range::positive().contains(hydraulic_conductivity))
+    throw_out_of_range("Mixture/hydraulic_conductivity", hydraulic_conductivity, Range::positive(),
+                       "m/s");
+  if (!Range::open(0.0, 1.0).contains(min_porosity))
+    throw_out_of_range("Mixture/min_porosity", min_porosity, Range::open(0.0, 1.0), "-");
+  if (!Range::open(0.0, 1e-2).contains(solver_tolerance))
+    throw_out_of_range("Mixture/solver_tolerance", solver_tolerance, Range::open(0.0, 1e-2), "-");
+}
+
+template <int dim>
+MixtureModel<dim>::MixtureModel(const MixtureParameters& params, double grain_density,
+                                double water_density, double gravity)
+    : params_(params), grain_density_(grain_density), water_density_(water_density),
+      gravity_(gravity) {
+  params_.check();
+}
+
+template <int dim>
+void MixtureModel<dim>::update_porosity(WaterPhase<dim>& water, WallPhase<dim>* walls,
+                                        const SoilPhase<dim>& soil, const CellGrid<dim>& grid,
+                                        const CellList<dim>& water_cells,
+                                        const CellList<dim>& soil_cells,
+                                        const WendlandC2<dim>& kernel) const {
+  const double inv_rho_s = 1.0 / grain_density_;
+  const double n_min = params_.min_porosity;
+  const long n = static_cast<long>(water.size());
+#pragma omp parallel for schedule(static)
+  for (long ia = 0; ia < n; ++ia) {
+    const auto a = static_cast<std::size_t>(ia);
+    double solid = 0.0, space = 0.0;
+    Vec<dim> grad_solid = Vec<dim>::Zero(), grad_space = Vec<dim>::Zero();
+    for_each_neighbour(grid, soil_cells, water.x[a], kernel.support2(),
+                       [&](int ji, const Vec<dim>& xai, double r2) {
+                         const auto i = static_cast<std::size_t>(ji);
+                         double w, f;
+                         kernel.w_and_f(r2, w, f);
+                         solid += soil.m[i] * inv_rho_s * w;
+                         grad_solid += (soil.m[i] * inv_rho_s * f) * xai;
+                       });
+    for_each_neighbour(grid, water_cells, water.x[a], kernel.support2(),
+                       [&](int jb, const Vec<dim>& xab, double r2) {
+                         const auto b = static_cast<std::size_t>(jb);
+                         double w, f;
+                         kernel.w_and_f(r2, w, f);
+                         const double vb = water.m[b] / water.rho[b];
+                         space += vb * w;
+                         grad_space += (vb * f) * xab;
+                       });
+    // n = 1 - S / Omega: the solid volume over the volume the water particles fill, so that a
+    // wall or a free surface, which truncates both sums alike, leaves n at the soil's value.
+    if (space > 0 && solid > 0) {
+      water.n[a] = std::clamp(1.0 - solid / space, n_min, 1.0);
+      water.grad_n[a] = -(grad_solid * space - solid * grad_space) / (space * space);
+    } else {
+      water.n[a] = 1.0;
+      water.grad_n[a] = Vec<dim>::Zero();
+    }
+  }
+  if (walls != nullptr && !walls->porosity.empty()) {
+    const long nw = static_cast<long>(walls->size());
+#pragma omp parallel for schedule(static)
+    for (long iw = 0; iw < nw; ++iw) {
+      const auto w = static_cast<std::size_t>(iw);
+      double solid = 0.0, volume = 0.0;
+      for_each_neighbour(grid, soil_cells, walls->x[w], kernel.support2(),
+                         [&](int ji, const Vec<dim>&, double r2) {
+                           const auto i = static_cast<std::size_t>(ji);
+                           const double wk = kernel.w(std::sqrt(r2));
+                           solid += soil.m[i] * wk;
+                           volume += soil.m[i] / soil.rho[i] * wk;
+                         });
+      // A wall dummy stands for the material behind the wall: it takes the porosity of the soil
+      // next to it (the kernel sum at the dummy is truncated by the wall, so the solid fraction
+      // is normalised by the soil's own volume fraction there); 1 away from the soil.
+      walls->porosity[w] =
+          volume > 0 ? std::clamp(1.0 - solid * inv_rho_s / volume, n_min, 1.0) : 1.0;
+    }
+  }
+}
+
+template <int dim>
+void MixtureModel<dim>::compute_pore_pressure(SoilPhase<dim>& soil, const WaterPhase<dim>& water,
+                                              const WallPhase<dim>* walls,
+                                              const CellGrid<dim>& grid,
+                                              const CellList<dim>& water_cells,
+                                              const CellList<dim>& soil_cells,
+                                              const CellList<dim>* wall_cells,
+                                              const WendlandC2<dim>& kernel,
+                                              const WaterModel<dim>& water_model) {
+  const std::size_t ns = soil.size(), nw = water.size();
+  const long nsl = static_cast<long>(ns);
+  soil.resize_fields(true);
+  n_soil_ = ns;
+  n_water_ = nw;
+  const double inv_rho_s = 1.0 / grain_density_;
+  const double drag_coefficient = water_density_ * gravity_ / params_.hydraulic_conductivity;
+  const int n_threads = omp_get_max_threads();
+  struct Entry {
+    int col;
+    double weight;
+  };
+  std::vector<std::vector<Entry>> buffers(static_cast<std::size_t>(n_threads));
+  std::vector<int> counts(ns, 0);
+  d_.assign(ns, 0.0);
+
+#pragma omp parallel num_threads(n_threads)
+  {
+    auto& buffer = buffers[static_cast<std::size_t>(omp_get_thread_num())];
+    std::vector<Entry> row;
+#pragma omp for schedule(static)
+    for (long ii = 0; ii < nsl; ++ii) {
+      const auto i = static_cast<std::size_t>(ii);
+      const Vec<dim> xi = soil.x[i];
+      const double vi = soil.m[i] / soil.rho[i];
+      const double ni = std::clamp(1.0 - soil.rho[i] * inv_rho_s, 0.0, 1.0);
+      double s0 = 0.0, sp = 0.0;
+      Vec<dim> g0 = Vec<dim>::Zero(), g1 = Vec<dim>::Zero();
+      Mat<dim> m = Mat<dim>::Zero();
+      row.clear();
+      // water neighbours: pore pressure, its gradient, and the water half of the drag row
+      for_each_neighbour(grid, water_cells, xi, kernel.support2(),
+                         [&](int ja, const Vec<dim>& xia, double r2) {
+                           const auto a = static_cast<std::size_t>(ja);
+                           double w, f;
+                           kernel.w_and_f(r2, w, f);
+                           const double va = water.m[a] / water.rho[a];
+                           const Vec<dim> gw = f * xia;
+                           s0 += va * w;
+                           sp += va * water.p[a] * w;
+                           g0 += va * gw;
+                           g1 += (va * water.p[a]) * gw;
+                           m -= (va * f) * (xia * xia.transpose());
+                           row.push_back({static_cast<int>(ns) + ja, va * w});
+                         });
+      const double water_sum = s0;
+      if (walls != nullptr)
+        for_each_neighbour(grid, *wall_cells, xi, kernel.support2(),
+                           [&](int jw, const Vec<dim>& xiw, double r2) {
+                             const auto b = static_cast<std::size_t>(jw);
+                             double w, f;
+                             kernel.w_and_f(r2, w, f);
+                             const double vb = walls->volume[b];
+                             const Vec<dim> gw = f * xiw;
+                             s0 += vb * w;
+                             sp += vb * walls->p[b] * w;
+                             g0 += vb * gw;
+                             g1 += (vb * walls->p[b]) * gw;
+                             m -= (vb * f) * (xiw * xiw.transpose());
+                           });
+      const double p_i = s0 > 0 ? sp / s0 : 0.0;
+      const double det = m.determinant();
+      const Mat<dim> l = det > 0.25 ? Mat<dim>(m.inverse()) : Mat<dim>::Identity();
+      soil.pore_pressure[i] = p_i;
+      soil.epwp[i] = p_i - water_model.hydrostatic_pressure(xi);
+      soil.porosity[i] = ni;
+      soil.grad_p[i] = l * (g1 - p_i * g0);
+      if (water_sum <= 0.0) // a dry soil particle has no drag
+        continue;
+      for (auto& e : row)
+        e.weight /= water_sum;
+      // soil neighbours (self included): the soil half of the row, with negative weights
+      const std::size_t first_soil = row.size();
+      double soil_sum = 0.0;
+      for_each_neighbour(grid, soil_cells, xi, kernel.support2(),
+                         [&](int jj, const Vec<dim>&, double r2) {
+                           const auto j = static_cast<std::size_t>(jj);
+                           const double w = soil.m[j] / soil.rho[j] * kernel.w(std::sqrt(r2));
+                           soil_sum += w;
+                           row.push_back({jj, w});
+                         });
+      for (std::size_t e = first_soil; e < row.size(); ++e)
+        row[e].weight /= -soil_sum;
+      d_[i] = vi * ni * ni * drag_coefficient;
+      counts[i] = static_cast<int>(row.size());
+      buffer.insert(buffer.end(), row.begin(), row.end());
+    }
+  }
+
+  // Rows in particle order: the static schedule gives each thread a contiguous, increasing range
+  // of soil particles, so the thread buffers in thread order are the rows in order.
+  row_start_.assign(ns + 1, 0);
+  for (std::size_t i = 0; i < ns; ++i)
+    row_start_[i + 1] = row_start_[i] + counts[i];
+  const std::size_t n_entries = static_cast<std::size_t>(row_start_[ns]);
+  col_.resize(n_entries);
+  weight_.resize(n_entries);
+  entry_row_.resize(n_entries);
+  std::size_t k = 0;
+  for (const auto& buffer : buffers)
+    for (const auto& e : buffer) {
+      col_[k] = e.col;
+      weight_[k] = e.weight;
+      ++k;
+    }
+  for (std::size_t i = 0; i < ns; ++i)
+    for (int q = row_start_[i]; q < row_start_[i + 1]; ++q)
+      entry_row_[static_cast<std::size_t>(q)] = static_cast<int>(i);
+  // The transpose (counting sort by column, deterministic) and the diagonal of B^T D B.
+  const std::size_t n = ns + nw;
+  col_start_.assign(n + 1, 0);
+  for (std::size_t q = 0; q < n_entries; ++q)
+    ++col_start_[static_cast<std::size_t>(col_[q]) + 1];
+  for (std::size_t kk = 0; kk < n; ++kk)
+    col_start_[kk + 1] += col_start_[kk];
+  col_entry_.resize(n_entries);
+  {
+    std::vector<int> fill(col_start_.begin(), col_start_.end() - 1);
+    for (std::size_t q = 0; q < n_entries; ++q)
+      col_entry_[static_cast<std::size_t>(fill[static_cast<std::size_t>(col_[q])]++)] =
+          static_cast<int>(q);
+  }
+  transposed_weight_.resize(n_entries);
+  transposed_row_.resize(n_entries);
+  for (std::size_t e = 0; e < n_entries; ++e) {
+    const auto q = static_cast<std::size_t>(col_entry_[e]);
+    transposed_weight_[e] = weight_[q];
+    transposed_row_[e] = entry_row_[q];
+  }
+  diag_.assign(n, 0.0);
+  for (std::size_t q = 0; q < n_entries; ++q)
+    diag_[static_cast<std::size_t>(col_[q])] +=
+        d_[static_cast<std::size_t>(entry_row_[q])] * weight_[q] * weight_[q];
+  double tau = std::numeric_limits<double>::infinity();
+  for (std::size_t kk = 0; kk < n; ++kk)
+    if (diag_[kk] > 0) {
+      const double mk = kk < ns ? soil.m[kk] : water.m[kk - ns];
+      tau = std::min(tau, mk / diag_[kk]);
+    }
+  report_.relaxation_time = tau;
+  report_.pairs = n_entries;
+}
+
+template <int dim>
+void MixtureModel<dim>::apply_drag(const std::vector<Vec<dim>>& x,
+                                   std::vector<Vec<dim>>& y) const {
+  const long ns = static_cast<long>(n_soil_);
+  r_.resize(n_soil_);
+#pragma omp parallel
+  {
+#pragma omp for schedule(static)
+    for (long ii = 0; ii < ns; ++ii) {
+      const auto i = static_cast<std::size_t>(ii);
+      Vec<dim> s = Vec<dim>::Zero();
+      for (int q = row_start_[i]; q < row_start_[i + 1]; ++q)
+        s += weight_[static_cast<std::size_t>(q)] *
+             x[static_cast<std::size_t>(col_[static_cast<std::size_t>(q)])];
+      r_[i] = d_[i] * s;
+    }
+    const long n = static_cast<long>(n_soil_ + n_water_);
+#pragma omp for schedule(static)
+    for (long kk = 0; kk < n; ++kk) {
+      const auto k = static_cast<std::size_t>(kk);
+      Vec<dim> s = Vec<dim>::Zero();
+      for (int e = col_start_[k]; e < col_start_[k + 1]; ++e)
+        s += transposed_weight_[static_cast<std::size_t>(e)] *
+             r_[static_cast<std::size_t>(transposed_row_[static_cast<std::size_t>(e)])];
+      y[k] = s;
+    }
+  }
+}
+
+template <int dim>
+void MixtureModel<dim>::add_interaction(SoilPhase<dim>& soil, WaterPhase<dim>& water) const {
+  const std::size_t ns = soil.size(), nw = water.size();
+  const long nsl = static_cast<long>(ns);
+  const double inv_rho_s = 1.0 / grain_density_;
+  // eq 18: -(1 - n_i) grad p~ / rho_i = -grad p~ / rho~_s
+#pragma omp parallel for schedule(static)
+  for (long ii = 0; ii < nsl; ++ii) {
+    const auto i = static_cast<std::size_t>(ii);
+    soil.a[i] -= inv_rho_s * soil.grad_p[i];
+  }
+  if (params_.drag == DragIntegration::explicit_) {
+    // Explicit drag at the predicted velocities: F = -B^T D B v.
+    std::vector<Vec<dim>> x(ns + nw), y(ns + nw);
+    for (std::size_t i = 0; i < ns; ++i)
+      x[i] = soil.v[i];
+    for (std::size_t a = 0; a < nw; ++a)
+      x[ns + a] = water.v[a];
+    apply_drag(x, y);
+    for (std::size_t i = 0; i < ns; ++i)
+      soil.a[i] -= y[i] / soil.m[i];
+    for (std::size_t a = 0; a < nw; ++a)
+      water.a[a] -= y[ns + a] / water.m[a];
+  }
+}
+
+template <int dim>
+void MixtureModel<dim>::solve_drag(SoilPhase<dim>& soil, WaterPhase<dim>& water, double kick) {
+  if (params_.drag != DragIntegration::implicit || kick <= 0)
+    return;
+  const std::size_t ns = soil.size(), nw = water.size(), n = ns + nw;
+  const long nl = static_cast<long>(n);
+  std::vector<double> mass(n), inv_diag(n);
+  std::vector<Vec<dim>> b(n), u(n), r(n), z(n), p(n), ap(n), start(n);
+  for (std::size_t i = 0; i < ns; ++i) {
+    mass[i] = soil.m[i];
+    start[i] = soil.v_half[i];
+  }
+  for (std::size_t a = 0; a < nw; ++a) {
+    mass[ns + a] = water.m[a];
+    start[ns + a] = water.v_half[a];
+  }
+  // The previous step's drag acceleration is the initial guess: in a quasi-steady Darcy flow it
+  // is nearly this step's.
+  const bool warm = soil.a_drag.size() == ns && water.a_drag.size() == nw;
+  Vec<dim> momentum = Vec<dim>::Zero();
+  double total_mass = 0.0;
+  for (std::size_t k = 0; k < n; ++k) {
+    inv_diag[k] = 1.0 / (mass[k] + kick * diag_[k]);
+    b[k] = mass[k] * start[k];
+    momentum += b[k];
+    total_mass += mass[k];
+    const Vec<dim> guess =
+        warm ? (k < ns ? soil.a_drag[k] : water.a_drag[k - ns]) : Vec<dim>(Vec<dim>::Zero());
+    u[k] = start[k] + kick * guess;
+  }
+  // y = (M + dt B^T D B) x
+  const auto apply = [&](const std::vector<Vec<dim>>& x, std::vector<Vec<dim>>& y) {
+    apply_drag(x, y);
+#pragma omp parallel for schedule(static)
+    for (long kk = 0; kk < nl; ++kk) {
+      const auto k = static_cast<std::size_t>(kk);
+      y[k] = mass[k] * x[k] + kick * y[k];
+    }
+  };
+  const auto dot = [&](const std::vector<Vec<dim>>& x, const std::vector<Vec<dim>>& y) {
+    double s = 0.0;
+    for (std::size_t k = 0; k < n; ++k)
+      s += x[k].dot(y[k]);
+    return s;
+  };
+  apply(u, ap);
+  for (std::size_t k = 0; k < n; ++k) {
+    r[k] = b[k] - ap[k];
+    z[k] = inv_diag[k] * r[k];
+    p[k] = z[k];
+  }
+  const double b_norm = std::max(std::sqrt(dot(b, b)), 1e-300);
+  double rz = dot(r, z);
+  double r_norm = std::sqrt(dot(r, r));
+  int it = 0;
+  const double target = params_.solver_tolerance * b_norm;
+  while (r_norm > target && it < params_.max_iterations) {
+    apply(p, ap);
+    const double alpha = rz / dot(p, ap);
+    for (std::size_t k = 0; k < n; ++k) {
+      u[k] += alpha * p[k];
+      r[k] -= alpha * ap[k];
+      z[k] = inv_diag[k] * r[k];
+    }
+    const double rz_new = dot(r, z);
+    const double beta = rz_new / rz;
+    rz = rz_new;
+    for (std::size_t k = 0; k < n; ++k)
+      p[k] = z[k] + beta * p[k];
+    r_norm = std::sqrt(dot(r, r));
+    ++it;
+  }
+  if (r_norm > target)
+    throw InstabilityError("Unstable: the implicit drag solve did not converge in " +
+                           std::to_string(it) + " iterations (relative residual " +
+                           format_real(r_norm / b_norm) + ", Mixture/solver_tolerance = " +
+                           format_real(params_.solver_tolerance) + ").");
+  // Restore the total momentum exactly (the drag exchanges momentum, it creates none).
+  Vec<dim> after = Vec<dim>::Zero();
+  for (std::size_t k = 0; k < n; ++k)
+    after += mass[k] * u[k];
+  const Vec<dim> shift = (momentum - after) / total_mass;
+  soil.a_drag.resize(ns);
+  water.a_drag.resize(nw);
+  // New half-level velocities; the drag's share of the acceleration feeds the prediction.
+  for (std::size_t i = 0; i < ns; ++i) {
+    soil.v_half[i] = u[i] + shift;
+    soil.a_drag[i] = (soil.v_half[i] - start[i]) / kick;
+    soil.a[i] += soil.a_drag[i];
+  }
+  for (std::size_t a = 0; a < nw; ++a) {
+    water.v_half[a] = u[ns + a] + shift;
+    water.a_drag[a] = (water.v_half[a] - start[ns + a]) / kick;
+    water.a[a] += water.a_drag[a];
+  }
+  report_.iterations = it;
+  report_.residual = r_norm / b_norm;
+}
+
+template class MixtureModel<2>;
+template class MixtureModel<3>;
+
+} // namespace caisson::sph

@@ -1,0 +1,145 @@
+#pragma once
+/// @file
+/// The saturated soil–water mixture (the seed paper's sections 2.1 and 2.3, eqs 1–7 and 14–19):
+/// soil and water particles overlap and move by their own equations, coupled by the pore water
+/// pressure and the Darcy drag.
+///
+///  porosity of the water (eq 15), through the solid fraction (a departure: the paper
+///  interpolates n itself, which gives a water particle far from the soil a false porosity):
+///      n_a = 1 - S_a / Omega_a,   S_a = sum_i V_i (1 - n_i) W_ai = sum_i (m_i / rho~_s) W_ai,
+///      Omega_a = sum_b V_b W_ab (the water's own volume sum),   n_a in [n_min, 1],
+///  and grad n_a from the quotient rule.  Omega normalises the solid fraction where a wall or
+///  the free surface truncates both sums (without it the porosity rises towards a wall and
+///  the term p~ grad(n) pushes the pore water into it at depth); it is 1 in pure water.
+///  soil porosity (eq 14) and apparent density (eq 16): the soil's continuity equation is
+///      integrated for rho_i, and n_i = 1 - rho_i / rho~_s (eqs 14 and 16 together are that)
+///  water: apparent density rho_a = n_a rho~_a by eq 17, pore pressure p~_a = EOS(rho~_a)
+///  (sph/water/water.h in its porous form), momentum eq 19 with the p~ grad(n) term evaluated
+///  with the grad n above (the paper's sum_i V_i n_i grad W_ai is the same inside uniform soil
+///  but has the opposite sign at a soil surface)
+///  soil: the pore-pressure term of eq 18, -(1 - n_i) grad p~ / rho_i = -grad p~ / rho~_s, with
+///      grad p~_i = L_i sum_a V_a (p~_a - p~_i) grad_i W_ia,  p~_i = sum V_a p~_a W / sum V_a W
+///  (over the water and the wall dummies; L_i the kernel gradient correction of that set): the
+///  difference form is exact for a linear pressure and has no free-surface error at the water
+///  table
+///  drag (eq 7): f = C (v_f - v_s), C = n^2 rho~_f g / k, evaluated at every soil particle i
+///  from the two phases' Shepard interpolants there,
+///      r_i = sum_a w_ia v_a - sum_j s_ij v_j,   w_ia = V_a W_ia / sum_a V_a W_ia,
+///      s_ij = V_j W_ij / sum_j V_j W_ij (self included),
+///  with the dissipation sum_i V_i C_i |r_i|^2; the forces are its gradient, F = -B^T D r
+///  (D = diag(V_i C_i), B the map v -> r).  A departure from the pair form of eqs 18-19,
+///  K_ia (v_a - v_i) with K_ia = V_i V_a W_ai C: that form compares a kernel-smoothed velocity
+///  with a point value, so a co-moving mixture whose velocity is not linear feels
+///  C h^2/7.2 lap(v) (the Wendland C2 second moment is 0.278 h^2): an artificial viscosity of
+///  about 2e8 Pa s at the caisson's k = 1e-5 m/s and h = 3.1 m, which would lock the soil
+///  around the blade.  Here B maps any co-moving field on co-located lattices to zero, B maps a
+///  uniform velocity to zero for any lattice (the rows of w and s each sum to one), so the total
+///  momentum is conserved exactly, and D >= 0 makes the operator symmetric positive
+///  semi-definite.
+///
+/// The drag is integrated implicitly (Drag::implicit, default): after the kick of the other
+/// forces, the half-level velocities of both phases solve
+///      (M + dt B^T D B) v = M v*
+/// (backward Euler on the drag, conjugate gradients with a Jacobi preconditioner), so the step is
+/// stable for any k and the steady Darcy balance C r = (other forces) holds exactly whatever dt
+/// is.  The total momentum of the solution is restored to round-off after the solve.
+/// Drag::explicit_ adds the drag to the accelerations instead and limits the step by the
+/// relaxation time min_k m_k / (B^T D B)_kk (criterion "drag"), as the paper's scheme did.
+
+#include <vector>
+
+#include "common/parameters.h"
+#include "sph/core/kernel.h"
+#include "sph/core/neighbour_search.h"
+#include "sph/soil/soil.h"
+#include "sph/water/water.h"
+
+namespace caisson::sph {
+
+template <int dim>
+struct WallPhase;
+
+/// How the Darcy drag is integrated.
+enum class DragIntegration { implicit, explicit_ };
+
+/// Parameters of the soil–water coupling (section "Mixture").
+struct MixtureParameters {
+  double hydraulic_conductivity = 1e-5; ///< k [m/s]
+  DragIntegration drag = DragIntegration::implicit;
+  double solver_tolerance = 1e-10; ///< relative residual of the implicit drag solve
+  int max_iterations = 5000;       ///< of the implicit drag solve
+  double min_porosity = 0.05;      ///< lower bound of the interpolated water porosity
+  double drag_factor = 0.5;        ///< explicit drag: dt <= factor * relaxation time
+
+  void declare(ParameterVisitor& v);
+  void check() const;
+};
+
+/// Statistics of the last implicit drag solve.
+struct DragSolveReport {
+  int iterations = 0;        ///< largest over the components
+  double residual = 0.0;     ///< largest final relative residual
+  double relaxation_time = 0.0; ///< min_k m_k / (B^T D B)_kk over both phases [s]
+  std::size_t pairs = 0;     ///< entries of B
+};
+
+template <int dim>
+class MixtureModel {
+public:
+  /// grain_density rho~_s, water reference density rho~_f, |g|.
+  MixtureModel(const MixtureParameters& params, double grain_density, double water_density,
+               double gravity);
+
+  const MixtureParameters& parameters() const { return params_; }
+
+  /// Porosity and porosity gradient of every water particle, and the porosity at every wall
+  /// dummy (walls may be null), interpolated from the soil.
+  void update_porosity(WaterPhase<dim>& water, WallPhase<dim>* walls, const SoilPhase<dim>& soil,
+                       const CellGrid<dim>& grid, const CellList<dim>& water_cells,
+                       const CellList<dim>& soil_cells, const WendlandC2<dim>& kernel) const;
+
+  /// After the water's pressure (and before the soil's rates, whose wall dummies need the
+  /// pore-pressure gradient): the soil's pore pressure, its gradient, excess and porosity
+  /// (SoilPhase mixture fields) and the drag operator B, D.  `water_model` gives the
+  /// hydrostatic reference of the excess pore pressure.
+  void compute_pore_pressure(SoilPhase<dim>& soil, const WaterPhase<dim>& water,
+                             const WallPhase<dim>* walls, const CellGrid<dim>& grid,
+                             const CellList<dim>& water_cells, const CellList<dim>& soil_cells,
+                             const CellList<dim>* wall_cells, const WendlandC2<dim>& kernel,
+                             const WaterModel<dim>& water_model);
+
+  /// After both phases' own rates: the pore-pressure term of eq 18 in the soil's acceleration,
+  /// and (explicit drag) the drag in both phases' accelerations.
+  void add_interaction(SoilPhase<dim>& soil, WaterPhase<dim>& water) const;
+
+  /// Implicit drag over the kick interval: call after both phases' kick; updates v_half of both
+  /// and adds the drag's contribution to their accelerations (used by the prediction).
+  void solve_drag(SoilPhase<dim>& soil, WaterPhase<dim>& water, double kick);
+
+  /// The relaxation time min_k m_k / (B^T D B)_kk of the last operator [s] (the explicit drag
+  /// limit).
+  double relaxation_time() const { return report_.relaxation_time; }
+  const DragSolveReport& report() const { return report_; }
+
+
+private:
+  MixtureParameters params_;
+  double grain_density_, water_density_, gravity_;
+  /// y = B^T D B x over the unknowns (soil velocities, then water velocities).
+  void apply_drag(const std::vector<Vec<dim>>& x, std::vector<Vec<dim>>& y) const;
+
+  // B row by row (one row per soil particle): columns k < n_soil are soil, k >= n_soil water
+  std::vector<int> row_start_, col_;
+  std::vector<double> weight_;
+  std::vector<double> d_; ///< V_i C_i per row
+  // the transpose: for every column, the indices into col_/weight_ of its entries, and rows
+  std::vector<int> col_start_, col_entry_, entry_row_;
+  std::vector<double> diag_; ///< (B^T D B)_kk
+  std::vector<double> transposed_weight_; ///< weight_ in column order
+  std::vector<int> transposed_row_;       ///< the row of each entry, in column order
+  mutable std::vector<Vec<dim>> r_;       ///< scratch: D B x
+  std::size_t n_soil_ = 0, n_water_ = 0;
+  DragSolveReport report_;
+};
+
+} // namespace caisson::sph
