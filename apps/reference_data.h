@@ -18,6 +18,32 @@ struct MartinMoyce {
                                                2.78, 3.00, 3.22, 3.44, 3.67, 3.89, 4.11};
 };
 
+/// Terzaghi one-dimensional consolidation (validation.md section 2): excess pore pressure
+/// u/u0 at Z = z/H_dr (from the drained face) and T_v = c_v t / H_dr^2, and the degree of
+/// consolidation U(T_v); series with M = pi (2m + 1)/2 summed until the terms fall below 1e-14.
+inline double terzaghi_u(double Z, double Tv) {
+  double sum = 0.0;
+  for (int m = 0; m < 100000; ++m) {
+    const double M = 3.14159265358979323846 * (2 * m + 1) / 2;
+    const double term = 2.0 / M * std::sin(M * Z) * std::exp(-M * M * Tv);
+    sum += term;
+    if (std::exp(-M * M * Tv) < 1e-14 && m > 10)
+      break;
+  }
+  return sum;
+}
+inline double terzaghi_degree(double Tv) {
+  double sum = 0.0;
+  for (int m = 0; m < 100000; ++m) {
+    const double M = 3.14159265358979323846 * (2 * m + 1) / 2;
+    const double term = 2.0 / (M * M) * std::exp(-M * M * Tv);
+    sum += term;
+    if (term < 1e-15 && m > 10)
+      break;
+  }
+  return 1.0 - sum;
+}
+
 /// Linear interpolation in a table (x ascending); clamps outside.
 inline double interpolate(const std::vector<double>& x, const std::vector<double>& y, double at) {
   if (x.empty())

@@ -12,6 +12,7 @@ std::unique_ptr<Scene> make_dam_break_scene();
 std::unique_ptr<Scene> make_geostatic_scene();
 std::unique_ptr<Scene> make_column_collapse_scene();
 std::unique_ptr<Scene> make_saturated_column_scene();
+std::unique_ptr<Scene> make_consolidation_scene();
 std::unique_ptr<Scene> make_cantilever_scene();
 
 namespace {
@@ -23,6 +24,7 @@ const std::vector<std::pair<std::string, Factory>>& registry() {
       {"geostatic", make_geostatic_scene},
       {"column_collapse", make_column_collapse_scene},
       {"saturated_column", make_saturated_column_scene},
+      {"consolidation", make_consolidation_scene},
       {"cantilever", make_cantilever_scene},
   };
   return r;

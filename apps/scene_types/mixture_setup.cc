@@ -19,7 +19,8 @@ double buoyant_vertical_stress(const sph::ParticleSystem<2>& sys, double soil_su
                                double depth) {
   const auto& sp = sys.soil_model->parameters();
   const double g = sys.gravity().norm();
-  const double p_h = sys.water_model->hydrostatic_pressure(sph::Vec<2>(0.0, soil_surface - depth));
+  const double p_h = sys.water_model->hydrostatic_pressure(sph::Vec<2>(0.0, soil_surface - depth)) -
+                     sys.water_model->hydrostatic_pressure(sph::Vec<2>(0.0, soil_surface));
   return (1.0 - sp.porosity) * (sp.grain_density * g * depth - p_h);
 }
 

@@ -15,9 +15,9 @@ void add_saturated_soil(sph::ParticleSystem<2>& sys, const std::vector<sph::Vec<
                         double dx);
 
 /// Vertical effective stress at `depth` below the soil surface of a soil of initial porosity n0
-/// and grain density rho~_s under weakly compressible water standing at the soil surface:
-///   sigma'_v = (1 - n0) (rho~_s g d - p_h(d)),   p_h the water's hydrostatic pressure,
-/// which is (1 - n0)(rho~_s - rho~_f) g d for incompressible water.
+/// and grain density rho~_s under weakly compressible water standing at or above the soil
+/// surface:  sigma'_v = (1 - n0) (rho~_s g d - (p_h(d) - p_h(0))),  p_h the water's
+/// hydrostatic pressure, which is (1 - n0)(rho~_s - rho~_f) g d for incompressible water.
 double buoyant_vertical_stress(const sph::ParticleSystem<2>& sys, double soil_surface,
                                double depth);
 

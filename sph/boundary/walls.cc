@@ -39,13 +39,12 @@ void extrapolate_water_to_walls(WallPhase<dim>& walls, const WaterPhase<dim>& wa
     const double p_min = -0.9 * eos.b();
     if (p < p_min)
       p = p_min;
-    const double rho_i = eos.density(p); // intrinsic
-    const double n = walls.porosity.empty() ? 1.0 : walls.porosity[w];
-    const double rho = n * rho_i; // apparent (= intrinsic in pure water)
+    // Intrinsic density and mass (the water's momentum terms use intrinsic quantities).
+    const double rho_i = eos.density(p);
     walls.p[w] = p;
-    walls.rho[w] = rho;
-    walls.m[w] = rho * walls.volume[w];
-    walls.p_rho2[w] = p * n / (rho * rho);
+    walls.rho[w] = rho_i;
+    walls.m[w] = rho_i * walls.volume[w];
+    walls.p_rho2[w] = p / (rho_i * rho_i);
     walls.c[w] = eos.sound_speed(rho_i);
     walls.v_visc[w] = walls.slip[w] == static_cast<char>(WallSlip::no_slip)
                           ? Vec<dim>(2.0 * walls.v_wall[w] - v_tilde)

@@ -44,12 +44,11 @@ struct WallPhase {
   std::vector<std::int64_t> id; ///< persistent id
   // ---- extrapolated from the water every step (Adami et al. 2012) ----
   std::vector<double> p;        ///< pressure [Pa]
-  std::vector<double> rho;      ///< density [kg/m^3]
-  std::vector<double> m;        ///< mass rho * volume [kg]
+  std::vector<double> rho;      ///< (intrinsic) density [kg/m^3]
+  std::vector<double> m;        ///< (intrinsic) mass rho * volume [kg]
   std::vector<double> p_rho2;   ///< p / rho^2
   std::vector<double> c;        ///< speed of sound [m/s]
   std::vector<Vec<dim>> v_visc; ///< velocity seen by the viscous terms [m/s]
-  std::vector<double> porosity; ///< mixture only: porosity next to the wall (from the soil)
   // ---- extrapolated from the soil every step (sph/soil/soil.h) ----
   std::vector<Tensor3> soil_stress; ///< effective stress [Pa]
   std::vector<double> soil_rho;     ///< soil density [kg/m^3]
@@ -76,7 +75,6 @@ struct WallPhase {
     p_rho2.resize(n, 0.0);
     c.resize(n, 0.0);
     v_visc.resize(n, Vec<dim>::Zero());
-    porosity.resize(water && soil ? size() : 0, 1.0);
     const std::size_t s = soil ? size() : 0;
     soil_stress.resize(s, Tensor3::Zero());
     soil_rho.resize(s, 0.0);
@@ -97,7 +95,6 @@ struct WallPhase {
     f("p_over_rho2", p_rho2, kScratch);
     f("sound_speed", c, kScratch);
     f("velocity", v_visc, kOutput);
-    f("porosity", porosity, kOutput);
     f("soil_stress", soil_stress, kOutput);
     f("soil_density", soil_rho, kScratch);
     f("soil_velocity", soil_v, kScratch);

@@ -26,7 +26,10 @@ void MixtureParameters::declare(ParameterVisitor& v) {
   v.real("min_porosity", min_porosity, "-", Range::open(0.0, 1.0),
          "Lower bound of the porosity interpolated at the water particles");
   v.real("drag_factor", drag_factor, "-", Range::open_closed(0.0, 2.0),
-         "Explicit drag: dt <= factor * min(m / sum K)");
+         "Explicit drag: dt <= factor * the drag relaxation time");
+  v.real("pore_water_diffusion", pore_water_diffusion, "-", Range::closed(0.0, 1.0),
+         "Fraction of the delta-SPH density diffusion kept between pore-water particles (it "
+         "drains the pore pressure without drag; 0 = off in the soil)");
 }
 
 void MixtureParameters::check() const {
@@ -60,54 +63,21 @@ void MixtureModel<dim>::update_porosity(WaterPhase<dim>& water, WallPhase<dim>* 
   for (long ia = 0; ia < n; ++ia) {
     const auto a = static_cast<std::size_t>(ia);
     double solid = 0.0, space = 0.0;
-    Vec<dim> grad_solid = Vec<dim>::Zero(), grad_space = Vec<dim>::Zero();
     for_each_neighbour(grid, soil_cells, water.x[a], kernel.support2(),
-                       [&](int ji, const Vec<dim>& xai, double r2) {
+                       [&](int ji, const Vec<dim>&, double r2) {
                          const auto i = static_cast<std::size_t>(ji);
-                         double w, f;
-                         kernel.w_and_f(r2, w, f);
-                         solid += soil.m[i] * inv_rho_s * w;
-                         grad_solid += (soil.m[i] * inv_rho_s * f) * xai;
+                         solid += soil.m[i] * inv_rho_s * kernel.w(std::sqrt(r2));
                        });
     for_each_neighbour(grid, water_cells, water.x[a], kernel.support2(),
-                       [&](int jb, const Vec<dim>& xab, double r2) {
+                       [&](int jb, const Vec<dim>&, double r2) {
                          const auto b = static_cast<std::size_t>(jb);
-                         double w, f;
-                         kernel.w_and_f(r2, w, f);
-                         const double vb = water.m[b] / water.rho[b];
-                         space += vb * w;
-                         grad_space += (vb * f) * xab;
+                         space += water.m[b] / water.rho[b] * kernel.w(std::sqrt(r2));
                        });
     // n = 1 - S / Omega: the solid volume over the volume the water particles fill, so that a
     // wall or a free surface, which truncates both sums alike, leaves n at the soil's value.
-    if (space > 0 && solid > 0) {
-      water.n[a] = std::clamp(1.0 - solid / space, n_min, 1.0);
-      water.grad_n[a] = -(grad_solid * space - solid * grad_space) / (space * space);
-    } else {
-      water.n[a] = 1.0;
-      water.grad_n[a] = Vec<dim>::Zero();
-    }
+    water.n[a] = (space > 0 && solid > 0) ? std::clamp(1.0 - solid / space, n_min, 1.0) : 1.0;
   }
-  if (walls != nullptr && !walls->porosity.empty()) {
-    const long nw = static_cast<long>(walls->size());
-#pragma omp parallel for schedule(static)
-    for (long iw = 0; iw < nw; ++iw) {
-      const auto w = static_cast<std::size_t>(iw);
-      double solid = 0.0, volume = 0.0;
-      for_each_neighbour(grid, soil_cells, walls->x[w], kernel.support2(),
-                         [&](int ji, const Vec<dim>&, double r2) {
-                           const auto i = static_cast<std::size_t>(ji);
-                           const double wk = kernel.w(std::sqrt(r2));
-                           solid += soil.m[i] * wk;
-                           volume += soil.m[i] / soil.rho[i] * wk;
-                         });
-      // A wall dummy stands for the material behind the wall: it takes the porosity of the soil
-      // next to it (the kernel sum at the dummy is truncated by the wall, so the solid fraction
-      // is normalised by the soil's own volume fraction there); 1 away from the soil.
-      walls->porosity[w] =
-          volume > 0 ? std::clamp(1.0 - solid * inv_rho_s / volume, n_min, 1.0) : 1.0;
-    }
-  }
+  (void)walls;
 }
 
 template <int dim>
@@ -116,7 +86,7 @@ void MixtureModel<dim>::compute_pore_pressure(SoilPhase<dim>& soil, const WaterP
                                               const CellGrid<dim>& grid,
                                               const CellList<dim>& water_cells,
                                               const CellList<dim>& soil_cells,
-                                              const CellList<dim>* wall_cells,
+                                              const CellList<dim>* /*wall_cells*/,
                                               const WendlandC2<dim>& kernel,
                                               const WaterModel<dim>& water_model) {
   const std::size_t ns = soil.size(), nw = water.size();
@@ -146,46 +116,31 @@ void MixtureModel<dim>::compute_pore_pressure(SoilPhase<dim>& soil, const WaterP
       const double vi = soil.m[i] / soil.rho[i];
       const double ni = std::clamp(1.0 - soil.rho[i] * inv_rho_s, 0.0, 1.0);
       double s0 = 0.0, sp = 0.0;
-      Vec<dim> g0 = Vec<dim>::Zero(), g1 = Vec<dim>::Zero();
-      Mat<dim> m = Mat<dim>::Zero();
+      Vec<dim> force = Vec<dim>::Zero();
       row.clear();
-      // water neighbours: pore pressure, its gradient, and the water half of the drag row
+      // water neighbours: pore pressure, the water's pressure force, and the water half of the
+      // drag row
       for_each_neighbour(grid, water_cells, xi, kernel.support2(),
-                         [&](int ja, const Vec<dim>& xia, double r2) {
+                         [&](int ja, const Vec<dim>&, double r2) {
                            const auto a = static_cast<std::size_t>(ja);
-                           double w, f;
-                           kernel.w_and_f(r2, w, f);
+                           const double w = kernel.w(std::sqrt(r2));
                            const double va = water.m[a] / water.rho[a];
-                           const Vec<dim> gw = f * xia;
                            s0 += va * w;
                            sp += va * water.p[a] * w;
-                           g0 += va * gw;
-                           g1 += (va * water.p[a]) * gw;
-                           m -= (va * f) * (xia * xia.transpose());
+                           // rho~ a_p = -grad p~: the water's own estimate of the gradient
+                           force += (va * w * water.rho_i[a]) * water.a_p[a];
                            row.push_back({static_cast<int>(ns) + ja, va * w});
                          });
       const double water_sum = s0;
-      if (walls != nullptr)
-        for_each_neighbour(grid, *wall_cells, xi, kernel.support2(),
-                           [&](int jw, const Vec<dim>& xiw, double r2) {
-                             const auto b = static_cast<std::size_t>(jw);
-                             double w, f;
-                             kernel.w_and_f(r2, w, f);
-                             const double vb = walls->volume[b];
-                             const Vec<dim> gw = f * xiw;
-                             s0 += vb * w;
-                             sp += vb * walls->p[b] * w;
-                             g0 += vb * gw;
-                             g1 += (vb * walls->p[b]) * gw;
-                             m -= (vb * f) * (xiw * xiw.transpose());
-                           });
       const double p_i = s0 > 0 ? sp / s0 : 0.0;
-      const double det = m.determinant();
-      const Mat<dim> l = det > 0.25 ? Mat<dim>(m.inverse()) : Mat<dim>::Identity();
       soil.pore_pressure[i] = p_i;
       soil.epwp[i] = p_i - water_model.hydrostatic_pressure(xi);
       soil.porosity[i] = ni;
-      soil.grad_p[i] = l * (g1 - p_i * g0);
+      // grad p~ at the soil particle: the Shepard average of the water's own pressure-gradient
+      // estimate (-rho~ times its pressure acceleration), so that the skeleton takes exactly its
+      // share (1 - n) : n of the pressure forces the water's symmetric form applies, free
+      // surfaces and walls included.
+      soil.grad_p[i] = s0 > 0 ? Vec<dim>(-force / s0) : Vec<dim>(Vec<dim>::Zero());
       if (water_sum <= 0.0) // a dry soil particle has no drag
         continue;
       for (auto& e : row)
@@ -208,12 +163,63 @@ void MixtureModel<dim>::compute_pore_pressure(SoilPhase<dim>& soil, const WaterP
     }
   }
 
-  // Rows in particle order: the static schedule gives each thread a contiguous, increasing range
-  // of soil particles, so the thread buffers in thread order are the rows in order.
-  row_start_.assign(ns + 1, 0);
+  // Wall rows: every dummy with soil and water around it (serial: few and cheap).
+  wall_row_.clear();
+  std::vector<Entry> wall_entries;
+  std::vector<int> wall_counts;
+  if (walls != nullptr) {
+    for (std::size_t w = 0; w < walls->size(); ++w) {
+      double soil_volume = 0.0, solid = 0.0;
+      for_each_neighbour(grid, soil_cells, walls->x[w], kernel.support2(),
+                         [&](int jj, const Vec<dim>&, double r2) {
+                           const auto j = static_cast<std::size_t>(jj);
+                           const double wk = kernel.w(std::sqrt(r2));
+                           soil_volume += soil.m[j] / soil.rho[j] * wk;
+                           solid += soil.m[j] * inv_rho_s * wk;
+                         });
+      if (soil_volume <= 0.0)
+        continue;
+      const std::size_t first = wall_entries.size();
+      double water_sum = 0.0;
+      for_each_neighbour(grid, water_cells, walls->x[w], kernel.support2(),
+                         [&](int ja, const Vec<dim>&, double r2) {
+                           const auto a = static_cast<std::size_t>(ja);
+                           const double wk = water.m[a] / water.rho[a] * kernel.w(std::sqrt(r2));
+                           water_sum += wk;
+                           wall_entries.push_back({static_cast<int>(ns) + ja, wk});
+                         });
+      if (water_sum <= 0.0) {
+        wall_entries.resize(first);
+        continue;
+      }
+      for (std::size_t e = first; e < wall_entries.size(); ++e)
+        wall_entries[e].weight /= water_sum;
+      // the soil half: the soil's Shepard velocity at the dummy (the skeleton next to the wall)
+      const std::size_t first_soil = wall_entries.size();
+      for_each_neighbour(grid, soil_cells, walls->x[w], kernel.support2(),
+                         [&](int jj, const Vec<dim>&, double r2) {
+                           const auto j = static_cast<std::size_t>(jj);
+                           wall_entries.push_back(
+                               {jj, -soil.m[j] / soil.rho[j] * kernel.w(std::sqrt(r2)) / soil_volume});
+                         });
+      (void)first_soil;
+      const double nw_soil = std::clamp(1.0 - solid / soil_volume, 0.0, 1.0);
+      d_.push_back(walls->volume[w] * nw_soil * nw_soil * drag_coefficient);
+      wall_row_.push_back(static_cast<int>(w));
+      wall_counts.push_back(static_cast<int>(wall_entries.size() - first));
+    }
+  }
+  const std::size_t n_rows = ns + wall_row_.size();
+
+  // Rows in order: the static schedule gives each thread a contiguous, increasing range of soil
+  // particles, so the thread buffers in thread order are the soil rows in order; the wall rows
+  // follow.
+  row_start_.assign(n_rows + 1, 0);
   for (std::size_t i = 0; i < ns; ++i)
     row_start_[i + 1] = row_start_[i] + counts[i];
-  const std::size_t n_entries = static_cast<std::size_t>(row_start_[ns]);
+  for (std::size_t r = 0; r < wall_row_.size(); ++r)
+    row_start_[ns + r + 1] = row_start_[ns + r] + wall_counts[r];
+  const std::size_t n_entries = static_cast<std::size_t>(row_start_[n_rows]);
   col_.resize(n_entries);
   weight_.resize(n_entries);
   entry_row_.resize(n_entries);
@@ -224,7 +230,12 @@ void MixtureModel<dim>::compute_pore_pressure(SoilPhase<dim>& soil, const WaterP
       weight_[k] = e.weight;
       ++k;
     }
-  for (std::size_t i = 0; i < ns; ++i)
+  for (const auto& e : wall_entries) {
+    col_[k] = e.col;
+    weight_[k] = e.weight;
+    ++k;
+  }
+  for (std::size_t i = 0; i < n_rows; ++i)
     for (int q = row_start_[i]; q < row_start_[i + 1]; ++q)
       entry_row_[static_cast<std::size_t>(q)] = static_cast<int>(i);
   // The transpose (counting sort by column, deterministic) and the diagonal of B^T D B.
@@ -265,12 +276,13 @@ void MixtureModel<dim>::compute_pore_pressure(SoilPhase<dim>& soil, const WaterP
 template <int dim>
 void MixtureModel<dim>::apply_drag(const std::vector<Vec<dim>>& x,
                                    std::vector<Vec<dim>>& y) const {
-  const long ns = static_cast<long>(n_soil_);
-  r_.resize(n_soil_);
+  const std::size_t n_rows = d_.size();
+  const long nr = static_cast<long>(n_rows);
+  r_.resize(n_rows);
 #pragma omp parallel
   {
 #pragma omp for schedule(static)
-    for (long ii = 0; ii < ns; ++ii) {
+    for (long ii = 0; ii < nr; ++ii) {
       const auto i = static_cast<std::size_t>(ii);
       Vec<dim> s = Vec<dim>::Zero();
       for (int q = row_start_[i]; q < row_start_[i + 1]; ++q)
@@ -292,7 +304,8 @@ void MixtureModel<dim>::apply_drag(const std::vector<Vec<dim>>& x,
 }
 
 template <int dim>
-void MixtureModel<dim>::add_interaction(SoilPhase<dim>& soil, WaterPhase<dim>& water) const {
+void MixtureModel<dim>::add_interaction(SoilPhase<dim>& soil, WaterPhase<dim>& water,
+                                        const WallPhase<dim>* /*walls*/) const {
   const std::size_t ns = soil.size(), nw = water.size();
   const long nsl = static_cast<long>(ns);
   const double inv_rho_s = 1.0 / grain_density_;
@@ -318,7 +331,8 @@ void MixtureModel<dim>::add_interaction(SoilPhase<dim>& soil, WaterPhase<dim>& w
 }
 
 template <int dim>
-void MixtureModel<dim>::solve_drag(SoilPhase<dim>& soil, WaterPhase<dim>& water, double kick) {
+void MixtureModel<dim>::solve_drag(SoilPhase<dim>& soil, WaterPhase<dim>& water,
+                                   const WallPhase<dim>* /*walls*/, double kick) {
   if (params_.drag != DragIntegration::implicit || kick <= 0)
     return;
   const std::size_t ns = soil.size(), nw = water.size(), n = ns + nw;

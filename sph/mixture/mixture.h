@@ -8,20 +8,22 @@
 ///  interpolates n itself, which gives a water particle far from the soil a false porosity):
 ///      n_a = 1 - S_a / Omega_a,   S_a = sum_i V_i (1 - n_i) W_ai = sum_i (m_i / rho~_s) W_ai,
 ///      Omega_a = sum_b V_b W_ab (the water's own volume sum),   n_a in [n_min, 1],
-///  and grad n_a from the quotient rule.  Omega normalises the solid fraction where a wall or
-///  the free surface truncates both sums (without it the porosity rises towards a wall and
-///  the term p~ grad(n) pushes the pore water into it at depth); it is 1 in pure water.
+///  Omega normalises the solid fraction where a wall or the free surface truncates both sums
+///  (without it the porosity rises towards a wall and the pore pressure there drops); n is 1
+///  in pure water.
 ///  soil porosity (eq 14) and apparent density (eq 16): the soil's continuity equation is
 ///      integrated for rho_i, and n_i = 1 - rho_i / rho~_s (eqs 14 and 16 together are that)
-///  water: apparent density rho_a = n_a rho~_a by eq 17, pore pressure p~_a = EOS(rho~_a)
-///  (sph/water/water.h in its porous form), momentum eq 19 with the p~ grad(n) term evaluated
-///  with the grad n above (the paper's sum_i V_i n_i grad W_ai is the same inside uniform soil
-///  but has the opposite sign at a soil surface)
+///  water: apparent density rho_a = n_a rho~_a by eq 17, pore pressure p~_a = EOS(rho~_a), and
+///  momentum eq 19 with its pressure terms -grad(n p~) + p~ grad(n) = -n grad(p~) discretised as
+///  one (sph/water/water.h in its porous form)
 ///  soil: the pore-pressure term of eq 18, -(1 - n_i) grad p~ / rho_i = -grad p~ / rho~_s, with
-///      grad p~_i = L_i sum_a V_a (p~_a - p~_i) grad_i W_ia,  p~_i = sum V_a p~_a W / sum V_a W
+///      grad p~_i = L_i sum_a V_a (p~_i + p~_a) grad_i W_ia,  p~_i = sum V_a p~_a W / sum V_a W
 ///  (over the water and the wall dummies; L_i the kernel gradient correction of that set): the
-///  difference form is exact for a linear pressure and has no free-surface error at the water
-///  table
+///  discrete gradient of the water's own symmetric pressure term, so that the pressure forces
+///  split n : (1 - n) between the phases also at a free surface, where the missing neighbours
+///  stand for p = 0 (with the difference form sum V (p_a - p_i) grad W the skeleton missed its
+///  share of the pressure drop at a drained face and carried (1 - n) p too much: the undrained
+///  Terzaghi column then held 1.7 q)
 ///  drag (eq 7): f = C (v_f - v_s), C = n^2 rho~_f g / k, evaluated at every soil particle i
 ///  from the two phases' Shepard interpolants there,
 ///      r_i = sum_a w_ia v_a - sum_j s_ij v_j,   w_ia = V_a W_ia / sum_a V_a W_ia,
@@ -36,6 +38,13 @@
 ///  uniform velocity to zero for any lattice (the rows of w and s each sum to one), so the total
 ///  momentum is conserved exactly, and D >= 0 makes the operator symmetric positive
 ///  semi-definite.
+///
+/// Next to a wall the soil's kernel support is truncated and the pore water there would feel
+/// less drag than inside (a fast drainage path along every wall).  So every wall dummy with soil
+/// and water around it adds a row of the same form at its position, r_w = sum_a w_wa v_a -
+/// sum_j s_wj v_j, with D_w = V_w n_w^2 rho~_f g / k and the porosity of the soil around it: a
+/// drag point of the skeleton that continues behind the wall.  Its rows sum to zero as well,
+/// so the momentum stays exact.
 ///
 /// The drag is integrated implicitly (Drag::implicit, default): after the kick of the other
 /// forces, the half-level velocities of both phases solve
@@ -70,6 +79,7 @@ struct MixtureParameters {
   int max_iterations = 5000;       ///< of the implicit drag solve
   double min_porosity = 0.05;      ///< lower bound of the interpolated water porosity
   double drag_factor = 0.5;        ///< explicit drag: dt <= factor * relaxation time
+  double pore_water_diffusion = 0.0; ///< fraction of delta-SPH kept in the pore water
 
   void declare(ParameterVisitor& v);
   void check() const;
@@ -92,8 +102,8 @@ public:
 
   const MixtureParameters& parameters() const { return params_; }
 
-  /// Porosity and porosity gradient of every water particle, and the porosity at every wall
-  /// dummy (walls may be null), interpolated from the soil.
+  /// Porosity of every water particle, interpolated from the soil (walls: unused, kept for
+  /// the signature of a later wall treatment).
   void update_porosity(WaterPhase<dim>& water, WallPhase<dim>* walls, const SoilPhase<dim>& soil,
                        const CellGrid<dim>& grid, const CellList<dim>& water_cells,
                        const CellList<dim>& soil_cells, const WendlandC2<dim>& kernel) const;
@@ -110,11 +120,13 @@ public:
 
   /// After both phases' own rates: the pore-pressure term of eq 18 in the soil's acceleration,
   /// and (explicit drag) the drag in both phases' accelerations.
-  void add_interaction(SoilPhase<dim>& soil, WaterPhase<dim>& water) const;
+  void add_interaction(SoilPhase<dim>& soil, WaterPhase<dim>& water,
+                       const WallPhase<dim>* walls) const;
 
   /// Implicit drag over the kick interval: call after both phases' kick; updates v_half of both
   /// and adds the drag's contribution to their accelerations (used by the prediction).
-  void solve_drag(SoilPhase<dim>& soil, WaterPhase<dim>& water, double kick);
+  void solve_drag(SoilPhase<dim>& soil, WaterPhase<dim>& water, const WallPhase<dim>* walls,
+                  double kick);
 
   /// The relaxation time min_k m_k / (B^T D B)_kk of the last operator [s] (the explicit drag
   /// limit).
@@ -128,8 +140,10 @@ private:
   /// y = B^T D B x over the unknowns (soil velocities, then water velocities).
   void apply_drag(const std::vector<Vec<dim>>& x, std::vector<Vec<dim>>& y) const;
 
-  // B row by row (one row per soil particle): columns k < n_soil are soil, k >= n_soil water
+  // B row by row: one row per soil particle, then one per wall dummy with soil and water around
+  // it (wall_row_[r - n_soil] is its wall index); columns k < n_soil are soil, k >= n_soil water
   std::vector<int> row_start_, col_;
+  std::vector<int> wall_row_;
   std::vector<double> weight_;
   std::vector<double> d_; ///< V_i C_i per row
   // the transpose: for every column, the indices into col_/weight_ of its entries, and rows

@@ -39,6 +39,8 @@ void ParticleSystem<dim>::initialise() {
   const bool porous = mixture && water && soil;
   if (mixture && !porous)
     throw std::logic_error("ParticleSystem: a mixture needs a water and a soil phase");
+  if (porous)
+    water_model->set_pore_diffusion_factor(mixture->parameters().pore_water_diffusion);
   if (water)
     water->resize_fields(porous);
   if (water && !water_model)
@@ -143,7 +145,7 @@ const SystemRates& ParticleSystem<dim>::compute_rates() {
                                             walls ? &wall_cells_ : nullptr, kernel_);
   }
   if (mixture)
-    mixture->add_interaction(*soil, *water);
+    mixture->add_interaction(*soil, *water, walls.get());
   timers_.interactions += seconds_since(t0);
   return rates_;
 }
@@ -200,7 +202,7 @@ void ParticleSystem<dim>::integrate(double dt, const std::string& criterion) {
   if (soil)
     leapfrog_kick(*soil, dt_prev_, dt);
   if (mixture)
-    mixture->solve_drag(*soil, *water, 0.5 * (dt_prev_ + dt));
+    mixture->solve_drag(*soil, *water, walls.get(), 0.5 * (dt_prev_ + dt));
   if (water)
     leapfrog_drift(*water, dt);
   if (soil)

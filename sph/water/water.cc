@@ -22,9 +22,11 @@ void WaterParameters::declare(ParameterVisitor& v) {
   v.choice("density_diffusion", density_diffusion,
            {{"fourtakas", DensityDiffusion::fourtakas},
             {"molteni_colagrossi", DensityDiffusion::molteni_colagrossi},
+            {"antuono", DensityDiffusion::antuono},
             {"none", DensityDiffusion::none}},
            "delta-SPH density diffusion: fourtakas (hydrostatic part removed, default), "
-           "molteni_colagrossi (the paper's eq 25) or none");
+           "molteni_colagrossi (the paper's eq 25), antuono (Antuono et al. 2010: exact for "
+           "linear density fields) or none");
   v.real("delta", delta, "-", Range::closed(0.0, 1.0), "delta-SPH coefficient delta_f");
   v.integer("shepard_interval", shepard_interval, Range::closed(0, 1e6),
             "Shepard density re-initialisation (eq 23) every N steps; 0 = never");
@@ -128,7 +130,11 @@ void WaterModel<dim>::update_pressure(WaterPhase<dim>& w) const {
     const double p = eos_.pressure(rho_i);
     w.p[k] = p;
     w.c[k] = eos_.sound_speed(rho_i);
-    w.p_rho2[k] = p * n / (w.rho[k] * w.rho[k]);
+    w.p_rho2[k] = p / (rho_i * rho_i);
+    if (porous) {
+      w.rho_i[k] = rho_i;
+      w.m_i[k] = w.m[k] / n;
+    }
     // The delta-SPH term diffuses the intrinsic density (less its hydrostatic part): diffusing
     // the apparent density n rho~ would smear the porosity jump at a soil surface.
     w.rho_diff[k] = fourtakas ? rho_i - hydrostatic_density(w.x[k]) : rho_i;
@@ -160,11 +166,20 @@ RateStatistics WaterModel<dim>::compute_rates(WaterPhase<dim>& w, const CellGrid
   const double* c = w.c.data();
   const double* rho_diff = w.rho_diff.data();
   const bool porous = !w.n.empty();
+  // The momentum terms use the intrinsic mass and density (m/n, rho/n): in the pores the water
+  // obeys the pure-water equation in intrinsic variables (see water.h); the continuity
+  // equation uses the apparent ones.  In pure water both are the same arrays.
+  const double* mi = porous ? w.m_i.data() : m;
+  const double* rhoi = porous ? w.rho_i.data() : rho;
 
   const bool kgc = params_.gradient_correction;
-  if (kgc)
+  const bool antuono = diffusion && params_.density_diffusion == DensityDiffusion::antuono;
+  if (kgc || antuono)
     compute_gradient_correction(w, grid, water_cells, walls, wall_cells, kernel);
+  if (antuono)
+    compute_density_gradient(w, grid, water_cells, walls, wall_cells, kernel);
   const Mat<dim>* L = w.L.data();
+  const Vec<dim>* grad_rho = w.grad_rho.data();
 
   RateStatistics stats;
 #pragma omp parallel
@@ -175,13 +190,18 @@ RateStatistics WaterModel<dim>::compute_rates(WaterPhase<dim>& w, const CellGrid
       const auto a = static_cast<std::size_t>(ia);
       const Vec<dim> xa = x[a];
       const Vec<dim> va = v[a];
-      const double rhoa = rho[a];
+      const double rhoa = rhoi[a];
+      const double na = porous ? w.n[a] : 1.0;
       const double pa = prho2[a];
       const double ca = c[a];
       const double rha = rho_diff[a];
-      const double ddt_a = porous ? ddt * w.n[a] : ddt; // d(n rho~) = n d(rho~) at fixed n
+      // d(n rho~) = n d(rho~) at fixed n; between pore-water particles only the fraction
+      // pore_diffusion_ of the term (see set_pore_diffusion_factor)
+      const bool pore_a = porous && w.n[a] < 0.999;
+      const double ddt_a = porous ? ddt * w.n[a] : ddt;
       const Mat<dim> La = kgc ? L[a] : Mat<dim>::Identity();
       Vec<dim> acc = Vec<dim>::Zero();
+      Vec<dim> acc_p = Vec<dim>::Zero(); // the pressure terms alone (a mixture's soil uses them)
       double drho = 0.0;
 
       for_each_neighbour(
@@ -193,21 +213,27 @@ RateStatistics WaterModel<dim>::compute_rates(WaterPhase<dim>& w, const CellGrid
             const Vec<dim> vab = va - v[b];
             const double vx = vab.dot(xab);
             const double inv_r2e = 1.0 / (r2 + eta2);
-            const double mb = m[b];
-            const double rhob = rho[b];
-            drho += mb * vx * f;
-            if (diffusion)
-              drho += ddt_a * (mb / rhob) * (rha - rho_diff[b]) * f * r2 * inv_r2e;
+            const double mb = mi[b];
+            const double rhob = rhoi[b];
+            drho += m[b] * vx * f;
+            if (diffusion) {
+              const double scale = (pore_a || (porous && w.n[b] < 0.999)) ? pore_diffusion_ : 1.0;
+              double d = (rha - rho_diff[b]) * r2 * inv_r2e;
+              if (antuono) // remove the linear part: Psi . x_ab / 2
+                d -= 0.5 * (grad_rho[a] + grad_rho[b]).dot(xab);
+              drho += scale * ddt_a * (mb / rhob) * d * f;
+            }
             double pi = 0.0;
             if (vx < 0.0) {
               const double mu = h * vx * inv_r2e;
               pi = -alpha * (ca + c[b]) * mu / (rhoa + rhob);
             }
             const double lam = nu4 * r2 * f * inv_r2e / (rhoa + rhob);
+            acc += mb * (lam * vab - (pi * f) * xab);
             if (kgc)
-              acc += mb * (lam * vab - (pi * f) * xab - (pa * La + prho2[b] * L[b]) * (f * xab));
+              acc_p -= mb * ((pa * La + prho2[b] * L[b]) * (f * xab));
             else
-              acc += mb * (lam * vab - (pa + prho2[b] + pi) * f * xab);
+              acc_p -= (mb * (pa + prho2[b]) * f) * xab;
           });
 
       if (walls != nullptr) {
@@ -218,8 +244,9 @@ RateStatistics WaterModel<dim>::compute_rates(WaterPhase<dim>& w, const CellGrid
               const double f = kernel.f(std::sqrt(r2));
               const double mb = wl.m[b];
               const double rhob = wl.rho[b];
-              // continuity with the wall's own velocity
-              drho += mb * (va - wl.v_wall[b]).dot(xab) * f;
+              // continuity with the wall's own velocity; the wall stands for the mixture next
+              // to it, of the particle's own porosity
+              drho += na * mb * (va - wl.v_wall[b]).dot(xab) * f;
               const Vec<dim> vab = va - wl.v_visc[b];
               const double vx = vab.dot(xab);
               const double inv_r2e = 1.0 / (r2 + eta2);
@@ -229,16 +256,17 @@ RateStatistics WaterModel<dim>::compute_rates(WaterPhase<dim>& w, const CellGrid
                 pi = -alpha * (ca + wl.c[b]) * mu / (rhoa + rhob);
               }
               const double lam = nu4 * r2 * f * inv_r2e / (rhoa + rhob);
+              acc += mb * (lam * vab - (pi * f) * xab);
               if (kgc)
-                acc += mb * (lam * vab - (pi * f) * xab - ((pa + wl.p_rho2[b]) * f) * (La * xab));
+                acc_p -= ((mb * (pa + wl.p_rho2[b])) * f) * (La * xab);
               else
-                acc += mb * (lam * vab - (pa + wl.p_rho2[b] + pi) * f * xab);
+                acc_p -= (mb * (pa + wl.p_rho2[b]) * f) * xab;
             });
       }
 
-      acc += gravity_;
-      if (porous) // + p~ grad(n) / rho (eq 19), grad n from the soil (sph/mixture)
-        acc += (w.p[a] / rhoa) * w.grad_n[a];
+      acc += acc_p + gravity_;
+      if (porous)
+        w.a_p[a] = acc_p;
       w.a[a] = acc;
       w.drho[a] = drho;
 
@@ -273,6 +301,41 @@ void WaterModel<dim>::compute_gradient_correction(WaterPhase<dim>& w, const Cell
   if (walls != nullptr)
     add_correction_moments(w.L, w.x, grid, *wall_cells, walls->volume.data(), kernel);
   invert_correction(w.L);
+}
+
+template <int dim>
+void WaterModel<dim>::compute_density_gradient(WaterPhase<dim>& w, const CellGrid<dim>& grid,
+                                               const CellList<dim>& water_cells,
+                                               const WallPhase<dim>* walls,
+                                               const CellList<dim>* wall_cells,
+                                               const WendlandC2<dim>& kernel) const {
+  // <grad rho>_a = L_a sum_b V_b (rho_b - rho_a) grad_a W_ab over the water and the walls, of the
+  // density the diffusion acts on (rho_diff: the intrinsic density in a mixture).
+  const long n = static_cast<long>(w.size());
+  w.grad_rho.resize(w.size());
+  const double* rho_diff = w.rho_diff.data();
+#pragma omp parallel for schedule(static)
+  for (long ia = 0; ia < n; ++ia) {
+    const auto a = static_cast<std::size_t>(ia);
+    Vec<dim> g = Vec<dim>::Zero();
+    for_each_neighbour(grid, water_cells, w.x[a], kernel.support2(),
+                       [&](int jb, const Vec<dim>& xab, double r2) {
+                         const auto b = static_cast<std::size_t>(jb);
+                         g += (w.volume[b] * (rho_diff[b] - rho_diff[a]) * kernel.f(std::sqrt(r2))) *
+                              xab;
+                       });
+    // The wall dummies carry the (intrinsic) density extrapolated from the water, which continues
+    // the hydrostatic gradient into the wall (rho_diff is that density for Antuono's term).
+    if (walls != nullptr)
+      for_each_neighbour(grid, *wall_cells, w.x[a], kernel.support2(),
+                         [&](int jw, const Vec<dim>& xab, double r2) {
+                           const auto b = static_cast<std::size_t>(jw);
+                           g += (walls->volume[b] * (walls->rho[b] - rho_diff[a]) *
+                                 kernel.f(std::sqrt(r2))) *
+                                xab;
+                         });
+    w.grad_rho[a] = w.L[a] * g;
+  }
 }
 
 template <int dim>

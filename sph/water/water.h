@@ -7,7 +7,12 @@
 ///              + delta h c_f sum_b (m_b/rho_b) Psi_ab . grad_a W_ab,
 ///    Psi_ab = 2 (rho_a - rho_b) x_ab / (|x_ab|^2 + eta^2)           (Molteni & Colagrossi 2009)
 ///  or, by default, with the hydrostatic part of the density removed from Psi (Fourtakas et al.
-///  2019, as DualSPHysics 5): rho_a - rho_b -> (rho_a - rho_a^H) - (rho_b - rho_b^H).  The plain
+///  2019, as DualSPHysics 5): rho_a - rho_b -> (rho_a - rho_a^H) - (rho_b - rho_b^H); or the
+///  original delta-SPH of Antuono et al. (2010) / Marrone et al. (2011) ("antuono"):
+///  Psi_ab = 2 (rho_a - rho_b) x_ab / r^2 - (<grad rho>_a + <grad rho>_b), with the
+///  renormalised gradient <grad rho>_a = L_a sum_b V_b (rho_b - rho_a) grad_a W_ab, which
+///  vanishes for any linear density field: it damps particle-scale noise but leaves smooth
+///  fields (a hydrostatic column, the excess pore pressure of a consolidating soil) alone.  The plain
 ///  form of the paper diffuses the hydrostatic density gradient itself, which for the caisson's
 ///  c_f = 30 m/s (37% compression at 108 m depth) drives a spurious flow; the choice is the
 ///  parameter Water/density_diffusion, "molteni_colagrossi" is the paper's eq 25.
@@ -18,6 +23,14 @@
 ///  mu_ab = h v_ab . x_ab / (r^2 + eta^2).  The laminar term is the Morris (1997) / Lo & Shao
 ///  (2002) discretisation of the Newtonian stress (eqs 10-11) for nearly incompressible flow; it
 ///  needs no second pass over the neighbours to build velocity gradients first.
+///  In a mixture (sph/mixture/mixture.h) rho is the apparent density n rho~ and the pressure is
+///  that of the intrinsic density rho~ = rho/n.  The continuity equation (17) is written for the
+///  apparent density; the momentum terms use the intrinsic mass m/n and density rho/n, i.e. the
+///  pore water obeys the pure-water equation in intrinsic variables.  That is eq 19's
+///  -grad(n p~) + p~ grad(n) = -n grad(p~) discretised as one term (a departure from the paper,
+///  which discretises the two terms separately: they are large where p~ is, cancel only
+///  approximately, and the remainder, proportional to p~, drives the pore water sideways along
+///  walls under load).
 ///  Tait equation of state (12): p = B ((rho/rho0)^gamma - 1), B = rho0 c_f^2 / gamma.
 ///
 /// Walls are dummy particles (sph/boundary/walls.h) whose pressure and density were
@@ -38,7 +51,7 @@ template <int dim>
 struct WallPhase;
 
 /// Which density-diffusion term the continuity equation carries.
-enum class DensityDiffusion { none, molteni_colagrossi, fourtakas };
+enum class DensityDiffusion { none, molteni_colagrossi, fourtakas, antuono };
 
 /// Parameters of the water phase (section "Water").
 struct WaterParameters {
@@ -103,9 +116,12 @@ struct WaterPhase : ParticleArrays<dim> {
   std::vector<double> rho_diff; ///< the density the delta-SPH term diffuses (scratch)
   std::vector<Mat<dim>> L;      ///< kernel gradient correction matrix (scratch, only if used)
   std::vector<double> volume;   ///< m / rho (scratch, only with the gradient correction)
+  std::vector<Vec<dim>> grad_rho; ///< renormalised density gradient (scratch, Antuono term)
   // ---- mixture only (empty otherwise): rho is the apparent density n rho~ ----
   std::vector<double> n;        ///< porosity, interpolated from the soil (eq 15) [-]
-  std::vector<Vec<dim>> grad_n; ///< gradient of the porosity (scratch) [1/m]
+  std::vector<double> rho_i;    ///< intrinsic density rho / n (scratch) [kg/m^3]
+  std::vector<double> m_i;      ///< intrinsic mass m / n (scratch) [kg]
+  std::vector<Vec<dim>> a_p;    ///< the pressure term's acceleration -grad(p~)/rho~ (scratch)
   std::vector<double> epwp;     ///< excess pore water pressure p - p_hydrostatic [Pa]
   std::vector<Vec<dim>> a_drag; ///< drag acceleration of the last step [m/s^2]
 
@@ -118,8 +134,11 @@ struct WaterPhase : ParticleArrays<dim> {
     f("diffused_density", rho_diff, kScratch);
     f("gradient_correction", L, kScratch);
     f("volume", volume, kScratch);
+    f("density_gradient", grad_rho, kScratch);
     f("porosity", n, kOutput);
-    f("porosity_gradient", grad_n, kScratch);
+    f("intrinsic_density", rho_i, kOutput);
+    f("intrinsic_mass", m_i, kScratch);
+    f("pressure_acceleration", a_p, kScratch);
     f("excess_pore_pressure", epwp, kOutput);
     f("drag_acceleration", a_drag, kState);
   }
@@ -134,7 +153,9 @@ struct WaterPhase : ParticleArrays<dim> {
     L.resize(n_p, Mat<dim>::Identity());
     const std::size_t m = porous ? n_p : 0;
     n.resize(m, 1.0);
-    grad_n.resize(m, Vec<dim>::Zero());
+    rho_i.resize(m, 0.0);
+    m_i.resize(m, 0.0);
+    a_p.resize(m, Vec<dim>::Zero());
     epwp.resize(m, 0.0);
   }
   /// Whether the phase is the pore water of a mixture (it has a porosity field).
@@ -162,6 +183,13 @@ public:
   WaterModel(const WaterParameters& params, const Vec<dim>& gravity, double reference_level);
 
   const WaterParameters& parameters() const { return params_; }
+
+  /// In a mixture: the fraction of the delta-SPH term kept between pore-water particles (n < 1).
+  /// The term diffuses the pore pressure like a drainage without drag, with the diffusivity
+  /// delta h c_f (0.65 m^2/s in the consolidation scene, ~9 m^2/s in the caisson scene, against
+  /// consolidation coefficients of 1e-3 to 1e-1 m^2/s), so it is off in the pores by default
+  /// (MixtureParameters::pore_water_diffusion).
+  void set_pore_diffusion_factor(double f) { pore_diffusion_ = f; }
   const TaitEquationOfState& eos() const { return eos_; }
   const Vec<dim>& gravity() const { return gravity_; }
 
@@ -196,8 +224,13 @@ private:
                                    const CellList<dim>& water_cells, const WallPhase<dim>* walls,
                                    const CellList<dim>* wall_cells,
                                    const WendlandC2<dim>& kernel) const;
+  void compute_density_gradient(WaterPhase<dim>& w, const CellGrid<dim>& grid,
+                                const CellList<dim>& water_cells, const WallPhase<dim>* walls,
+                                const CellList<dim>* wall_cells,
+                                const WendlandC2<dim>& kernel) const;
 
   WaterParameters params_;
+  double pore_diffusion_ = 0.0;
   TaitEquationOfState eos_;
   Vec<dim> gravity_;
   double g_norm_;
