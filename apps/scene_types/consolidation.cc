@@ -130,7 +130,8 @@ public:
       record_profile(compare_at_[next_compare_], tv);
       ++next_compare_;
     }
-    if (tv > 0) {
+    // U is compared once the surcharge is fully on (twice the ramp time).
+    if (tv > 0 && system_->time() >= 2 * ramp_) {
       u_t_.push_back(tv);
       u_measured_.push_back(1.0 - u_mean);
     }
@@ -169,7 +170,7 @@ public:
       worst = std::max(worst, l2);
     }
     summary["errors"]["u_l2_max"] = worst;
-    // Degree of consolidation against the series over the run.
+    // Degree of consolidation against the series over the run (after the ramp).
     double num = 0;
     for (std::size_t k = 0; k < u_t_.size(); ++k) {
       const double ref = reference::terzaghi_degree(u_t_[k]);

@@ -125,3 +125,30 @@ caisson_scene_test(stability_sand_slope column_collapse.prm
       Soil/porosity=0.422 Soil/youngs_modulus=45e6 Soil/friction_angle=36.2 Time/end_time=4
       Output/plots=false
   CHECK --expect "runout > 20" LABELS stability)
+
+# ---- saturated soil -----------------------------------------------------------------------
+# Saturated layer under a water table, 20 x 20 particles per phase: pore pressure hydrostatic,
+# effective stress geostatic, bound 3% (measured 0.4%, 1.5%, 0.8%).
+caisson_scene_test(saturated_column saturated_column.prm
+  SET SaturatedColumn/dx=0.5 Time/end_time=0.5 Output/particle_interval=0.25
+  CHECK --expect "errors.pwp_rel_l2 < 0.03" --expect "errors.sigma_v_rel_l2 < 0.03"
+        --expect "errors.sigma_h_rel_l2 < 0.03" --columns pwp_error,sigma_v_error
+        --png saturated_column.png)
+# Terzaghi consolidation, 20 rows, to T_v = 0.2: u(z)/u0 against the series, L2 in units of
+# u0, bound 0.1 (measured 0.035, 0.047, 0.079 at T_v = 0.05, 0.1, 0.2).
+caisson_scene_test(consolidation consolidation.prm
+  SET Consolidation/end_time_factor=0.2 "Consolidation/compare_at=0.05,0.1,0.2"
+      Output/particle_interval=1
+  CHECK --expect "errors.u_l2_Tv_0.05 < 0.1" --expect "errors.u_l2_Tv_0.1 < 0.1"
+        --expect "errors.u_l2_Tv_0.2 < 0.1" --expect "errors.U_l2 < 0.1"
+        --columns T_v,U,U_reference --png consolidation.png)
+# The ends of the permeability range at the automatic step: k = 1e-2 m/s (weak drag) and
+# 1e-9 m/s (the drag relaxation time 2e-10 s, 6e5 times below the acoustic step).
+caisson_scene_test(stability_permeability_high consolidation.prm
+  SET Consolidation/dx=0.1 Mixture/hydraulic_conductivity=1e-2
+      Consolidation/end_time_factor=4 "Consolidation/compare_at=1" Output/plots=false
+  CHECK --expect "steps > 100" LABELS stability)
+caisson_scene_test(stability_permeability_low consolidation.prm
+  SET Consolidation/dx=0.1 Mixture/hydraulic_conductivity=1e-9
+      Consolidation/end_time_factor=2e-6 "Consolidation/compare_at=1e-6" Output/plots=false
+  CHECK --expect "steps > 1000" LABELS stability)

@@ -14,11 +14,16 @@ import xml.etree.ElementTree as ET
 
 
 def get(d, dotted):
-    for p in dotted.split("."):
-        if not isinstance(d, dict) or p not in d:
-            raise KeyError(dotted)
-        d = d[p]
-    return d
+    """Resolves "a.b.c" against nested dicts; a key may itself contain dots ("u_l2_Tv_0.05"):
+    the longest prefix that is a key wins."""
+    if isinstance(d, dict) and dotted in d:
+        return d[dotted]
+    parts = dotted.split(".")
+    for cut in range(len(parts) - 1, 0, -1):
+        head = ".".join(parts[:cut])
+        if isinstance(d, dict) and head in d:
+            return get(d[head], ".".join(parts[cut:]))
+    raise KeyError(dotted)
 
 
 def main():

@@ -1,0 +1,166 @@
+// The soil–water mixture: porosity interpolation, the drag operator (momentum, co-moving
+// fields, Darcy balance) and its implicit integration.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+
+#include "sph/core/lattice.h"
+#include "sph/solver/system.h"
+
+using namespace caisson;
+using namespace caisson::sph;
+
+namespace {
+
+/// A block of soil with co-located water (and optionally free water above), no walls.
+struct Block {
+  std::unique_ptr<ParticleSystem<2>> sys;
+  double dx = 0.05;
+};
+
+Block make_block(double k, double water_above = 0.0, DragIntegration drag = DragIntegration::implicit) {
+  Block b;
+  KernelParameters kp;
+  TimeSteppingParameters tp;
+  b.sys = std::make_unique<ParticleSystem<2>>(b.dx, kp, tp, Vec<2>(0, 0));
+  auto& s = *b.sys;
+  SoilParameters sp;
+  sp.porosity = 0.4;
+  sp.grain_density = 2650;
+  WaterParameters wp;
+  wp.sound_speed = 50;
+  MixtureParameters mp;
+  mp.hydraulic_conductivity = k;
+  mp.drag = drag;
+  s.soil_model = std::make_unique<SoilModel<2>>(sp, s.gravity(), b.dx);
+  s.water_model = std::make_unique<WaterModel<2>>(wp, s.gravity(), 1.0 + water_above);
+  s.mixture = std::make_unique<MixtureModel<2>>(mp, sp.grain_density, wp.reference_density, 9.81);
+  s.soil = std::make_unique<SoilPhase<2>>();
+  s.water = std::make_unique<WaterPhase<2>>();
+  std::int64_t id = 0;
+  for (const auto& p : lattice_in_box<2>(Vec<2>(0, 0), Vec<2>(1, 1), b.dx)) {
+    s.soil->push_back(p, sp.dry_density() * b.dx * b.dx, sp.dry_density(), id);
+    s.water->push_back(p, sp.porosity * 1000 * b.dx * b.dx, sp.porosity * 1000, id++);
+  }
+  for (const auto& p : lattice_in_box<2>(Vec<2>(0, 1), Vec<2>(1, 1 + water_above), b.dx))
+    s.water->push_back(p, 1000 * b.dx * b.dx, 1000, id++);
+  s.initialise();
+  return b;
+}
+
+Vec<2> momentum(const ParticleSystem<2>& s) {
+  Vec<2> m = Vec<2>::Zero();
+  for (std::size_t i = 0; i < s.soil->size(); ++i)
+    m += s.soil->m[i] * s.soil->v_half[i];
+  for (std::size_t a = 0; a < s.water->size(); ++a)
+    m += s.water->m[a] * s.water->v_half[a];
+  return m;
+}
+
+} // namespace
+
+TEST_CASE("Water porosity is the soil's inside, 1 in free water, and not biased at edges",
+          "[sph][mixture][porosity]") {
+  auto b = make_block(1e-4, 0.3);
+  const auto& w = *b.sys->water;
+  double inside = 0, edge = 0, free = 0;
+  for (std::size_t a = 0; a < w.size(); ++a) {
+    const double y = w.x[a][1], x = w.x[a][0];
+    if (y > 1.0 + 2 * b.sys->kernel().support())
+      free = std::max(free, std::abs(w.n[a] - 1.0));
+    else if (y < 0.9 && x > 0.15 && x < 0.85 && y > 0.15)
+      inside = std::max(inside, std::abs(w.n[a] - 0.4));
+    else if (y < 0.9)
+      edge = std::max(edge, std::abs(w.n[a] - 0.4)); // next to the free sides and the bottom
+  }
+  // Inside: the normalised solid fraction of co-located lattices is exact to round-off.
+  CHECK(inside < 1e-12);
+  // Far from the soil the water is pure.
+  CHECK(free < 1e-12);
+  // At the block's free sides both sums are truncated alike: n stays the soil's (the plain
+  // solid fraction sum_i m_i/rho_s W rises to ~0.7 there).
+  CHECK(edge < 1e-12);
+}
+
+TEST_CASE("The drag conserves momentum and leaves co-moving motion alone",
+          "[sph][mixture][drag]") {
+  auto b = make_block(1e-6);
+  auto& s = *b.sys;
+  // A co-moving field with curvature: v = (y^2, x^2) on both phases.  The pair form
+  // K_ia (v_a - v_i) would act on it with C h^2 lap(v) / 7.2; the interpolant form gives zero.
+  for (std::size_t i = 0; i < s.soil->size(); ++i) {
+    const auto& x = s.soil->x[i];
+    s.soil->v_half[i] = Vec<2>(x[1] * x[1], x[0] * x[0]);
+  }
+  for (std::size_t a = 0; a < s.water->size(); ++a) {
+    const auto& x = s.water->x[a];
+    s.water->v_half[a] = Vec<2>(x[1] * x[1], x[0] * x[0]);
+  }
+  const auto before_soil = s.soil->v_half;
+  const Vec<2> p0 = momentum(s);
+  s.mixture->solve_drag(*s.soil, *s.water, nullptr, 1e-3);
+  double change = 0;
+  for (std::size_t i = 0; i < s.soil->size(); ++i)
+    change = std::max(change, (s.soil->v_half[i] - before_soil[i]).norm());
+  CHECK(change < 1e-8); // solver tolerance 1e-10 relative
+  CHECK((momentum(s) - p0).norm() < 1e-12 * p0.norm());
+
+  // A relative velocity is damped, the total momentum is kept exactly.
+  for (std::size_t a = 0; a < s.water->size(); ++a)
+    s.water->v_half[a] += Vec<2>(0.0, 0.01);
+  const Vec<2> p1 = momentum(s);
+  s.mixture->solve_drag(*s.soil, *s.water, nullptr, 1e-3);
+  CHECK((momentum(s) - p1).norm() < 1e-12 * p1.norm());
+  double rel = 0;
+  for (std::size_t i = 0; i < s.soil->size(); ++i)
+    if (s.soil->x[i][1] > 0.3 && s.soil->x[i][1] < 0.7 && s.soil->x[i][0] > 0.3 &&
+        s.soil->x[i][0] < 0.7)
+      rel = std::max(rel, std::abs(s.water->v_half[i][1] - s.soil->v_half[i][1]));
+  // dt = 1e-3 s is 1e4 relaxation times (k = 1e-6): backward Euler leaves < 1e-3 of it.
+  CHECK(rel < 1e-5);
+}
+
+TEST_CASE("Implicit drag reaches the Darcy balance for any step", "[sph][mixture][drag]") {
+  // A constant force per water mass F on the water only (a pressure gradient stand-in).  Both
+  // phases then accelerate together at A = F m_w / (m_w + m_s) (removed each step: the frame
+  // moves with the mixture), and in the steady state the drag balances the rest:
+  // C r V = m_w (F - A), so r = k (F - A) / (n g)  (C = n^2 rho~ g / k, m_w = n rho~ V).
+  // Backward Euler's fixed point is that state exactly, whatever dt; interior particles are
+  // checked (the block's free edges have less drag).
+  for (double dt : {1e-4, 1e-2, 1.0}) {
+    auto b = make_block(1e-5);
+    auto& s = *b.sys;
+    const double F = 1.0; // m/s^2
+    for (int it = 0; it < 200; ++it) {
+      for (std::size_t a = 0; a < s.water->size(); ++a)
+        s.water->v_half[a][1] += dt * F;
+      // soil and water together carry the force: remove the mean motion (a frame that
+      // accelerates with the mixture) so that only the relative velocity remains
+      s.mixture->solve_drag(*s.soil, *s.water, nullptr, dt);
+      Vec<2> p = momentum(s);
+      double m = 0;
+      for (std::size_t i = 0; i < s.soil->size(); ++i)
+        m += s.soil->m[i];
+      for (std::size_t a = 0; a < s.water->size(); ++a)
+        m += s.water->m[a];
+      for (std::size_t i = 0; i < s.soil->size(); ++i)
+        s.soil->v_half[i] -= p / m;
+      for (std::size_t a = 0; a < s.water->size(); ++a)
+        s.water->v_half[a] -= p / m;
+    }
+    const double m_w = 0.4 * 1000, m_s = 0.6 * 2650; // per unit volume
+    const double darcy = 1e-5 * F * (1.0 - m_w / (m_w + m_s)) / (0.4 * 9.81);
+    double rel = 0;
+    int count = 0;
+    for (std::size_t i = 0; i < s.soil->size(); ++i)
+      if (s.soil->x[i][1] > 0.3 && s.soil->x[i][1] < 0.7 && s.soil->x[i][0] > 0.3 &&
+          s.soil->x[i][0] < 0.7) {
+        rel += s.water->v_half[i][1] - s.soil->v_half[i][1];
+        ++count;
+      }
+    rel /= count;
+    INFO("dt = " << dt);
+    // 2%: the Shepard weights of the lattice (measured 1.1%, the same for every dt)
+    CHECK(rel == Approx(darcy).epsilon(0.02));
+  }
+}
