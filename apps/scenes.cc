@@ -13,6 +13,7 @@ std::unique_ptr<Scene> make_geostatic_scene();
 std::unique_ptr<Scene> make_column_collapse_scene();
 std::unique_ptr<Scene> make_saturated_column_scene();
 std::unique_ptr<Scene> make_consolidation_scene();
+std::unique_ptr<Scene> make_footing_scene();
 std::unique_ptr<Scene> make_cantilever_scene();
 
 namespace {
@@ -25,6 +26,7 @@ const std::vector<std::pair<std::string, Factory>>& registry() {
       {"column_collapse", make_column_collapse_scene},
       {"saturated_column", make_saturated_column_scene},
       {"consolidation", make_consolidation_scene},
+      {"footing", make_footing_scene},
       {"cantilever", make_cantilever_scene},
   };
   return r;

@@ -10,7 +10,10 @@
 ///  - normals are outward unit normals of the structure;
 ///  - quadrature points of one face are contiguous and faces are numbered 0..n_faces-1.
 
+#include <array>
 #include <cstddef>
+#include <stdexcept>
+#include <string>
 #include <vector>
 
 namespace caisson {
@@ -43,6 +46,38 @@ struct InterfacePolyline {
   std::size_t n_segments() const {
     const std::size_t n = n_vertices();
     return n < 2 ? 0 : (closed ? n : n - 1);
+  }
+};
+
+/// The deformed contact surface as the particle side consumes it (world frame).  Segment s
+/// joins vertex s and vertex segment_end(s); a closed surface has as many segments as vertices.
+struct ContactSurface {
+  int dim = 2;
+  bool closed = true;                   ///< whether the last vertex connects to the first
+  std::vector<double> vertices;         ///< x_i, dim per vertex [m]
+  std::vector<double> velocities;       ///< v_i, dim per vertex [m/s]
+  std::vector<double> normals;          ///< outward unit normal, dim per segment
+  std::vector<int> segment_boundary_id; ///< boundary id of each segment (from the polyline)
+
+  std::size_t n_vertices() const { return vertices.size() / 2; }
+  std::size_t n_segments() const {
+    const std::size_t n = n_vertices();
+    return n < 2 ? 0 : (closed ? n : n - 1);
+  }
+  /// The second vertex of segment s.
+  std::size_t segment_end(std::size_t s) const { return s + 1 == n_vertices() ? 0 : s + 1; }
+  /// x(s, xi) = (1 - xi) x_s + xi x_{s+1}.
+  std::array<double, 2> point(std::size_t s, double xi) const { return lerp(vertices, s, xi); }
+  /// v(s, xi), the linear interpolation of the vertex velocities.
+  std::array<double, 2> velocity(std::size_t s, double xi) const { return lerp(velocities, s, xi); }
+
+private:
+  std::array<double, 2> lerp(const std::vector<double>& v, std::size_t s, double xi) const {
+    if (s >= n_segments())
+      throw std::out_of_range("ContactSurface: segment " + std::to_string(s) + " of " +
+                              std::to_string(n_segments()));
+    const std::size_t e = segment_end(s);
+    return {(1 - xi) * v[2 * s] + xi * v[2 * e], (1 - xi) * v[2 * s + 1] + xi * v[2 * e + 1]};
   }
 };
 

@@ -51,16 +51,6 @@ void check_segment(std::size_t s, std::size_t n_segments, const char* where) {
 
 } // namespace
 
-std::array<double, 2> ContactSurface::point(std::size_t s, double xi) const {
-  check_segment(s, n_segments(), "ContactSurface::point");
-  return lerp(vertices, s, segment_end(s), xi);
-}
-
-std::array<double, 2> ContactSurface::velocity(std::size_t s, double xi) const {
-  check_segment(s, n_segments(), "ContactSurface::velocity");
-  return lerp(velocities, s, segment_end(s), xi);
-}
-
 // ---- DisplacementMapping ----------------------------------------------------------------------
 
 DisplacementMapping::DisplacementMapping(const InterfacePolyline& reference,

@@ -41,6 +41,8 @@
 
 namespace caisson::coupling {
 
+using caisson::ContactSurface;
+
 /// The rigid motion of the structure frame (world frame values).
 struct RigidMotion {
   std::array<double, 2> translation{0.0, 0.0}; ///< T, displacement of the frame [m]
@@ -58,29 +60,6 @@ struct RigidMotion {
 /// World-frame vectors (forces, flat x0, y0, x1, y1, ...) in the structure frame, R(-theta) w
 /// each: what the force mapping needs of forces found on the deformed surface.
 std::vector<double> vectors_to_frame(const RigidMotion& motion, const std::vector<double>& world);
-
-/// The deformed contact surface as the particle side consumes it (world frame).  Segment s
-/// joins vertex s and vertex segment_end(s); a closed surface has as many segments as vertices.
-struct ContactSurface {
-  int dim = 2;
-  bool closed = true;                   ///< whether the last vertex connects to the first
-  std::vector<double> vertices;         ///< x_i, dim per vertex [m]
-  std::vector<double> velocities;       ///< v_i, dim per vertex [m/s]
-  std::vector<double> normals;          ///< outward unit normal, dim per segment
-  std::vector<int> segment_boundary_id; ///< boundary id of each segment (from the polyline)
-
-  std::size_t n_vertices() const { return vertices.size() / 2; }
-  std::size_t n_segments() const {
-    const std::size_t n = n_vertices();
-    return n < 2 ? 0 : (closed ? n : n - 1);
-  }
-  /// The second vertex of segment s.
-  std::size_t segment_end(std::size_t s) const { return s + 1 == n_vertices() ? 0 : s + 1; }
-  /// x(s, xi) = (1 - xi) x_s + xi x_{s+1}.
-  std::array<double, 2> point(std::size_t s, double xi) const;
-  /// v(s, xi), the linear interpolation of the vertex velocities.
-  std::array<double, 2> velocity(std::size_t s, double xi) const;
-};
 
 /// A point on a polyline: segment, local coordinate and distance from the query point.
 struct SurfacePoint {

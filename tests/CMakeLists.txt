@@ -5,6 +5,11 @@
 # for the stiff and extreme cases.
 include(Catch)
 
+# ctest runs tests side by side (-j): each test gets one OpenMP thread (and one TBB thread for
+# deal.II), so that two tests never oversubscribe the cores.  OpenMP threads spinning against
+# each other slowed the scene tests twenty- to three-hundred-fold on the 2-core CI machine.
+set(CAISSON_TEST_ENVIRONMENT OMP_NUM_THREADS=1 OMP_WAIT_POLICY=passive DEAL_II_NUM_THREADS=1)
+
 add_library(caisson_catch_main OBJECT main.cc)
 target_link_libraries(caisson_catch_main PUBLIC Catch2::Catch2)
 
@@ -23,7 +28,7 @@ function(caisson_add_test_executable name folder)
   target_compile_definitions(${name} PRIVATE
     CAISSON_SOURCE_DIR="${PROJECT_SOURCE_DIR}" CAISSON_BINARY_DIR="${PROJECT_BINARY_DIR}")
   catch_discover_tests(${name} TEST_PREFIX "${name}:" PROPERTIES LABELS unit
-                       DISCOVERY_TIMEOUT 60)
+                       ENVIRONMENT OMP_NUM_THREADS=1 DISCOVERY_TIMEOUT 60)
 endfunction()
 
 caisson_add_test_executable(test_common common LIBRARIES caisson_common)

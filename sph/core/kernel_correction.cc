@@ -7,18 +7,19 @@ namespace caisson::sph {
 template <int dim>
 void add_correction_moments(std::vector<Mat<dim>>& m, const std::vector<Vec<dim>>& x,
                             const CellGrid<dim>& grid, const CellList<dim>& source,
-                            const double* volume, const WendlandC2<dim>& kernel) {
+                            const double* volume, const WendlandC2<dim>& kernel,
+                            const Visibility<dim>& visibility) {
   const long n = static_cast<long>(x.size());
 #pragma omp parallel for schedule(static)
   for (long ia = 0; ia < n; ++ia) {
     const auto a = static_cast<std::size_t>(ia);
     Mat<dim> sum = Mat<dim>::Zero();
     // x_ba (x) grad_a W_ab = -F x_ab x_ab^T
-    for_each_neighbour(grid, source, x[a], kernel.support2(),
-                       [&](int jb, const Vec<dim>& xab, double r2) {
-                         const double f = kernel.f(std::sqrt(r2));
-                         sum -= (volume[jb] * f) * (xab * xab.transpose());
-                       });
+    for_each_visible_neighbour(grid, source, x[a], a, kernel.support2(), visibility,
+                               [&](int jb, const Vec<dim>& xab, double r2) {
+                                 const double f = kernel.f(std::sqrt(r2));
+                                 sum -= (volume[jb] * f) * (xab * xab.transpose());
+                               });
     m[a] += sum;
   }
 }
@@ -36,10 +37,10 @@ void invert_correction(std::vector<Mat<dim>>& m, double min_det) {
 
 template void add_correction_moments(std::vector<Mat<2>>&, const std::vector<Vec<2>>&,
                                      const CellGrid<2>&, const CellList<2>&, const double*,
-                                     const WendlandC2<2>&);
+                                     const WendlandC2<2>&, const Visibility<2>&);
 template void add_correction_moments(std::vector<Mat<3>>&, const std::vector<Vec<3>>&,
                                      const CellGrid<3>&, const CellList<3>&, const double*,
-                                     const WendlandC2<3>&);
+                                     const WendlandC2<3>&, const Visibility<3>&);
 template void invert_correction(std::vector<Mat<2>>&, double);
 template void invert_correction(std::vector<Mat<3>>&, double);
 

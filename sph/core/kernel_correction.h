@@ -11,6 +11,7 @@
 
 #include "sph/core/kernel.h"
 #include "sph/core/neighbour_search.h"
+#include "sph/core/occluder.h"
 
 namespace caisson::sph {
 
@@ -19,7 +20,8 @@ namespace caisson::sph {
 template <int dim>
 void add_correction_moments(std::vector<Mat<dim>>& m, const std::vector<Vec<dim>>& x,
                             const CellGrid<dim>& grid, const CellList<dim>& source,
-                            const double* volume, const WendlandC2<dim>& kernel);
+                            const double* volume, const WendlandC2<dim>& kernel,
+                            const Visibility<dim>& visibility = {});
 
 /// Replaces every M_a by its inverse where det M_a > min_det, by the identity elsewhere.
 template <int dim>

@@ -18,6 +18,11 @@
 #include "sph/core/types.h"
 
 namespace caisson::sph {
+template <int dim>
+class Occluder;
+}
+
+namespace caisson::sph {
 
 /// Flags of a particle array.
 enum ArrayFlags : unsigned {
@@ -40,6 +45,9 @@ struct ParticleArrays {
   std::vector<double> rho_half; ///< density at the half level [kg/m^3]
   std::vector<double> drho;     ///< density rate [kg/m^3/s]
   std::vector<std::int64_t> id; ///< persistent particle id (survives reordering and removal)
+  std::vector<char> near;       ///< within a kernel support of a structure (scratch; only with one)
+  /// The structure that truncates the supports of this phase's particles (null: none).
+  const Occluder<dim>* occluder = nullptr;
 
   /// Number of particles.
   std::size_t size() const { return x.size(); }
@@ -55,6 +63,7 @@ struct ParticleArrays {
     f("density_half", rho_half, kState);
     f("density_rate", drho, kState);
     f("id", id, kState | kOutput);
+    f("near_structure", near, kScratch);
   }
 
   /// Adds one particle at rest with mass m and density rho.

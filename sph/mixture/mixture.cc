@@ -9,6 +9,7 @@
 
 #include "common/error.h"
 #include "sph/boundary/walls.h"
+#include "sph/core/occluder.h"
 
 namespace caisson::sph {
 
@@ -45,8 +46,10 @@ void MixtureParameters::check() const {
 template <int dim>
 MixtureModel<dim>::MixtureModel(const MixtureParameters& params, double grain_density,
                                 double water_density, double gravity)
-    : params_(params), grain_density_(grain_density), water_density_(water_density),
-      gravity_(gravity) {
+    : params_(params)
+    , grain_density_(grain_density)
+    , water_density_(water_density)
+    , gravity_(gravity) {
   params_.check();
 }
 
@@ -63,16 +66,18 @@ void MixtureModel<dim>::update_porosity(WaterPhase<dim>& water, WallPhase<dim>* 
   for (long ia = 0; ia < n; ++ia) {
     const auto a = static_cast<std::size_t>(ia);
     double solid = 0.0, space = 0.0;
-    for_each_neighbour(grid, soil_cells, water.x[a], kernel.support2(),
-                       [&](int ji, const Vec<dim>&, double r2) {
-                         const auto i = static_cast<std::size_t>(ji);
-                         solid += soil.m[i] * inv_rho_s * kernel.w(std::sqrt(r2));
-                       });
-    for_each_neighbour(grid, water_cells, water.x[a], kernel.support2(),
-                       [&](int jb, const Vec<dim>&, double r2) {
-                         const auto b = static_cast<std::size_t>(jb);
-                         space += water.m[b] / water.rho[b] * kernel.w(std::sqrt(r2));
-                       });
+    for_each_visible_neighbour(grid, soil_cells, water.x[a], a, kernel.support2(),
+                               visibility<dim>(water, soil),
+                               [&](int ji, const Vec<dim>&, double r2) {
+                                 const auto i = static_cast<std::size_t>(ji);
+                                 solid += soil.m[i] * inv_rho_s * kernel.w(std::sqrt(r2));
+                               });
+    for_each_visible_neighbour(grid, water_cells, water.x[a], a, kernel.support2(),
+                               visibility<dim>(water, water),
+                               [&](int jb, const Vec<dim>&, double r2) {
+                                 const auto b = static_cast<std::size_t>(jb);
+                                 space += water.m[b] / water.rho[b] * kernel.w(std::sqrt(r2));
+                               });
     // n = 1 - S / Omega: the solid volume over the volume the water particles fill, so that a
     // wall or a free surface, which truncates both sums alike, leaves n at the soil's value.
     water.n[a] = (space > 0 && solid > 0) ? std::clamp(1.0 - solid / space, n_min, 1.0) : 1.0;
@@ -81,14 +86,11 @@ void MixtureModel<dim>::update_porosity(WaterPhase<dim>& water, WallPhase<dim>* 
 }
 
 template <int dim>
-void MixtureModel<dim>::compute_pore_pressure(SoilPhase<dim>& soil, const WaterPhase<dim>& water,
-                                              const WallPhase<dim>* walls,
-                                              const CellGrid<dim>& grid,
-                                              const CellList<dim>& water_cells,
-                                              const CellList<dim>& soil_cells,
-                                              const CellList<dim>* /*wall_cells*/,
-                                              const WendlandC2<dim>& kernel,
-                                              const WaterModel<dim>& water_model) {
+void MixtureModel<dim>::compute_pore_pressure(
+    SoilPhase<dim>& soil, const WaterPhase<dim>& water, const WallPhase<dim>* walls,
+    const CellGrid<dim>& grid, const CellList<dim>& water_cells, const CellList<dim>& soil_cells,
+    const CellList<dim>* /*wall_cells*/, const WendlandC2<dim>& kernel,
+    const WaterModel<dim>& water_model) {
   const std::size_t ns = soil.size(), nw = water.size();
   const long nsl = static_cast<long>(ns);
   soil.resize_fields(true);
@@ -120,17 +122,18 @@ void MixtureModel<dim>::compute_pore_pressure(SoilPhase<dim>& soil, const WaterP
       row.clear();
       // water neighbours: pore pressure, the water's pressure force, and the water half of the
       // drag row
-      for_each_neighbour(grid, water_cells, xi, kernel.support2(),
-                         [&](int ja, const Vec<dim>&, double r2) {
-                           const auto a = static_cast<std::size_t>(ja);
-                           const double w = kernel.w(std::sqrt(r2));
-                           const double va = water.m[a] / water.rho[a];
-                           s0 += va * w;
-                           sp += va * water.p[a] * w;
-                           // rho~ a_p = -grad p~: the water's own estimate of the gradient
-                           force += (va * w * water.rho_i[a]) * water.a_p[a];
-                           row.push_back({static_cast<int>(ns) + ja, va * w});
-                         });
+      for_each_visible_neighbour(grid, water_cells, xi, i, kernel.support2(),
+                                 visibility<dim>(soil, water),
+                                 [&](int ja, const Vec<dim>&, double r2) {
+                                   const auto a = static_cast<std::size_t>(ja);
+                                   const double w = kernel.w(std::sqrt(r2));
+                                   const double va = water.m[a] / water.rho[a];
+                                   s0 += va * w;
+                                   sp += va * water.p[a] * w;
+                                   // rho~ a_p = -grad p~: the water's own estimate of the gradient
+                                   force += (va * w * water.rho_i[a]) * water.a_p[a];
+                                   row.push_back({static_cast<int>(ns) + ja, va * w});
+                                 });
       const double water_sum = s0;
       const double p_i = s0 > 0 ? sp / s0 : 0.0;
       soil.pore_pressure[i] = p_i;
@@ -148,13 +151,14 @@ void MixtureModel<dim>::compute_pore_pressure(SoilPhase<dim>& soil, const WaterP
       // soil neighbours (self included): the soil half of the row, with negative weights
       const std::size_t first_soil = row.size();
       double soil_sum = 0.0;
-      for_each_neighbour(grid, soil_cells, xi, kernel.support2(),
-                         [&](int jj, const Vec<dim>&, double r2) {
-                           const auto j = static_cast<std::size_t>(jj);
-                           const double w = soil.m[j] / soil.rho[j] * kernel.w(std::sqrt(r2));
-                           soil_sum += w;
-                           row.push_back({jj, w});
-                         });
+      for_each_visible_neighbour(
+          grid, soil_cells, xi, i, kernel.support2(), visibility<dim>(soil, soil),
+          [&](int jj, const Vec<dim>&, double r2) {
+            const auto j = static_cast<std::size_t>(jj);
+            const double w = soil.m[j] / soil.rho[j] * kernel.w(std::sqrt(r2));
+            soil_sum += w;
+            row.push_back({jj, w});
+          });
       for (std::size_t e = first_soil; e < row.size(); ++e)
         row[e].weight /= -soil_sum;
       d_[i] = vi * ni * ni * drag_coefficient;
@@ -199,8 +203,8 @@ void MixtureModel<dim>::compute_pore_pressure(SoilPhase<dim>& soil, const WaterP
       for_each_neighbour(grid, soil_cells, walls->x[w], kernel.support2(),
                          [&](int jj, const Vec<dim>&, double r2) {
                            const auto j = static_cast<std::size_t>(jj);
-                           wall_entries.push_back(
-                               {jj, -soil.m[j] / soil.rho[j] * kernel.w(std::sqrt(r2)) / soil_volume});
+                           wall_entries.push_back({jj, -soil.m[j] / soil.rho[j] *
+                                                           kernel.w(std::sqrt(r2)) / soil_volume});
                          });
       (void)first_soil;
       const double nw_soil = std::clamp(1.0 - solid / soil_volume, 0.0, 1.0);
@@ -274,8 +278,7 @@ void MixtureModel<dim>::compute_pore_pressure(SoilPhase<dim>& soil, const WaterP
 }
 
 template <int dim>
-void MixtureModel<dim>::apply_drag(const std::vector<Vec<dim>>& x,
-                                   std::vector<Vec<dim>>& y) const {
+void MixtureModel<dim>::apply_drag(const std::vector<Vec<dim>>& x, std::vector<Vec<dim>>& y) const {
   const std::size_t n_rows = d_.size();
   const long nr = static_cast<long>(n_rows);
   r_.resize(n_rows);
@@ -404,10 +407,10 @@ void MixtureModel<dim>::solve_drag(SoilPhase<dim>& soil, WaterPhase<dim>& water,
     ++it;
   }
   if (r_norm > target)
-    throw InstabilityError("Unstable: the implicit drag solve did not converge in " +
-                           std::to_string(it) + " iterations (relative residual " +
-                           format_real(r_norm / b_norm) + ", Mixture/solver_tolerance = " +
-                           format_real(params_.solver_tolerance) + ").");
+    throw InstabilityError(
+        "Unstable: the implicit drag solve did not converge in " + std::to_string(it) +
+        " iterations (relative residual " + format_real(r_norm / b_norm) +
+        ", Mixture/solver_tolerance = " + format_real(params_.solver_tolerance) + ").");
   // Restore the total momentum exactly (the drag exchanges momentum, it creates none).
   Vec<dim> after = Vec<dim>::Zero();
   for (std::size_t k = 0; k < n; ++k)

@@ -7,6 +7,7 @@
 
 #include "sph/boundary/walls.h"
 #include "sph/core/kernel_correction.h"
+#include "sph/core/occluder.h"
 
 namespace caisson::sph {
 
@@ -248,7 +249,8 @@ RateStatistics SoilModel<dim>::compute_rates(SoilPhase<dim>& s, const CellGrid<d
   const bool kgc = params_.gradient_correction;
   if (kgc) {
     std::fill(s.L.begin(), s.L.end(), Mat<dim>::Zero());
-    add_correction_moments(s.L, s.x, grid, soil_cells, s.volume.data(), kernel);
+    add_correction_moments(s.L, s.x, grid, soil_cells, s.volume.data(), kernel,
+                           visibility<dim>(s, s));
     if (walls != nullptr)
       add_correction_moments(s.L, s.x, grid, *wall_cells, walls->volume.data(), kernel);
     invert_correction(s.L);
@@ -258,6 +260,7 @@ RateStatistics SoilModel<dim>::compute_rates(SoilPhase<dim>& s, const CellGrid<d
   else
     std::fill(s.tensile.begin(), s.tensile.end(), 0);
 
+  const Visibility<dim> vis = visibility<dim>(s, s);
   RateStatistics stats;
 #pragma omp parallel
   {
@@ -276,8 +279,8 @@ RateStatistics SoilModel<dim>::compute_rates(SoilPhase<dim>& s, const CellGrid<d
       Mat<dim> grad_v = Mat<dim>::Zero();
       double drho = 0.0;
 
-      for_each_neighbour(
-          grid, soil_cells, xi, support2, [&](int jj, const Vec<dim>& xij, double r2) {
+      for_each_visible_neighbour(
+          grid, soil_cells, xi, i, support2, vis, [&](int jj, const Vec<dim>& xij, double r2) {
             const auto j = static_cast<std::size_t>(jj);
             if (j == i)
               return;

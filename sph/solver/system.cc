@@ -88,6 +88,70 @@ void ParticleSystem<dim>::initialise() {
   }
 }
 
+namespace {
+/// Shepard re-initialisation (eq 23) of the particles flagged near the structure, over their
+/// visible neighbours of the same phase; the half-level density moves by the same amount.
+template <int dim, class Phase>
+void reinitialise_near(Phase& p, const CellGrid<dim>& grid, const CellList<dim>& cells,
+                       const WendlandC2<dim>& kernel) {
+  if (p.near.size() != p.size())
+    return;
+  const Visibility<dim> vis = visibility<dim>(p, p);
+  std::vector<double> filtered(p.size(), 0.0);
+  const long n = static_cast<long>(p.size());
+#pragma omp parallel for schedule(static)
+  for (long ii = 0; ii < n; ++ii) {
+    const auto i = static_cast<std::size_t>(ii);
+    filtered[i] = p.rho[i];
+    if (!p.near[i])
+      continue;
+    double num = 0.0, den = 0.0;
+    for_each_visible_neighbour(grid, cells, p.x[i], i, kernel.support2(), vis,
+                               [&](int jj, const Vec<dim>&, double r2) {
+                                 const auto j = static_cast<std::size_t>(jj);
+                                 const double w = kernel.w(std::sqrt(r2));
+                                 num += p.m[j] * w;
+                                 den += p.m[j] / p.rho[j] * w;
+                               });
+    if (den > 0)
+      filtered[i] = num / den;
+  }
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    p.rho_half[i] += filtered[i] - p.rho[i];
+    p.rho[i] = filtered[i];
+  }
+}
+} // namespace
+
+template <int dim>
+void ParticleSystem<dim>::set_structure_surface(const ContactSurface& surface) {
+  if (!contact)
+    throw std::logic_error("ParticleSystem: set_structure_surface needs a contact model");
+  contact->set_surface(surface);
+}
+
+template <int dim>
+const ContactStatistics& ParticleSystem<dim>::apply_contact(double dt) {
+  contact_points_.clear();
+  contact_forces_.clear();
+  contact_stats_ = ContactStatistics();
+  if (!contact)
+    return contact_stats_;
+  const auto t0 = Clock::now();
+  if (water) {
+    const auto s = contact->apply(*water, false, dt_prev_, dt, contact_points_, contact_forces_);
+    contact_stats_.contacts += s.contacts;
+    contact_stats_.max_penetration = std::max(contact_stats_.max_penetration, s.max_penetration);
+  }
+  if (soil) {
+    const auto s = contact->apply(*soil, true, dt_prev_, dt, contact_points_, contact_forces_);
+    contact_stats_.contacts += s.contacts;
+    contact_stats_.max_penetration = std::max(contact_stats_.max_penetration, s.max_penetration);
+  }
+  timers_.interactions += seconds_since(t0);
+  return contact_stats_;
+}
+
 template <int dim>
 void ParticleSystem<dim>::update_neighbours() {
   const auto t0 = Clock::now();
@@ -117,12 +181,26 @@ void ParticleSystem<dim>::update_neighbours() {
   }
   if (walls)
     wall_cells_.build(grid_, walls->x);
+  if (contact) {
+    // Near the structure: within a kernel support plus the contact distance.
+    const double radius = kernel_.support() + contact->contact_distance();
+    if (water)
+      contact->mark_near(*water, radius);
+    if (soil)
+      contact->mark_near(*soil, radius);
+  }
   timers_.neighbours += seconds_since(t0);
 }
 
 template <int dim>
 const SystemRates& ParticleSystem<dim>::compute_rates() {
   const auto t0 = Clock::now();
+  if (contact && contact->parameters().reinitialise_density) {
+    if (water)
+      reinitialise_near(*water, grid_, water_cells_, kernel_);
+    if (soil)
+      reinitialise_near(*soil, grid_, soil_cells_, kernel_);
+  }
   if (mixture)
     mixture->update_porosity(*water, walls.get(), *soil, grid_, water_cells_, soil_cells_, kernel_);
   if (water) {
@@ -175,6 +253,11 @@ std::vector<TimeStepLimit> ParticleSystem<dim>::time_step_limits() const {
     if (r.max_acceleration > 0)
       limits.push_back({"soil_force", time_params_.force_factor * std::sqrt(h / r.max_acceleration),
                         "soil", r.max_acceleration_particle});
+  }
+  if (contact) {
+    const double limit = contact->time_step_limit();
+    if (std::isfinite(limit))
+      limits.push_back({"contact", limit, "", -1});
   }
   if (mixture && mixture->parameters().drag == DragIntegration::explicit_)
     limits.push_back(

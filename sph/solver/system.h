@@ -15,6 +15,7 @@
 
 #include "common/parameters.h"
 #include "sph/boundary/walls.h"
+#include "sph/contact/contact.h"
 #include "sph/core/kernel.h"
 #include "sph/core/neighbour_search.h"
 #include "sph/mixture/mixture.h"
@@ -60,6 +61,8 @@ public:
   std::unique_ptr<SoilModel<dim>> soil_model;
   /// The soil–water coupling; a scene with both phases and this model is a saturated mixture.
   std::unique_ptr<MixtureModel<dim>> mixture;
+  /// The contact with a structure (null without one).
+  std::unique_ptr<ContactModel<dim>> contact;
 
   /// Sizes the per-particle fields, sorts the walls, evaluates the rates once and checks a
   /// user-fixed step against the stable limit (InputError if it is above).  Call once after the
@@ -75,6 +78,16 @@ public:
   std::vector<TimeStepLimit> time_step_limits() const;
   /// Picks the step from the system's limits plus `extra` (e.g. contact).
   TimeStepChoice choose_time_step(const std::vector<TimeStepLimit>& extra = {}) const;
+  /// The structure's current surface (world frame); call before update_neighbours().
+  void set_structure_surface(const ContactSurface& surface);
+  /// The contact forces of this step (after choose_time_step(), before integrate()): adds the
+  /// contact accelerations and collects the reactions on the structure.
+  const ContactStatistics& apply_contact(double dt);
+  /// The reactions on the structure of the last apply_contact(): points and forces, flat
+  /// x0, y0, ... (world frame) [m], [N per m out of plane].
+  const std::vector<double>& contact_points() const { return contact_points_; }
+  const std::vector<double>& contact_forces() const { return contact_forces_; }
+
   /// Advances every phase by dt (leapfrog) and the clock; `criterion` names the time-step
   /// criterion that set dt (it appears in instability messages).
   void integrate(double dt, const std::string& criterion = "");
@@ -120,6 +133,8 @@ private:
   BoundingBox<dim> domain_;
 
   SystemRates rates_;
+  std::vector<double> contact_points_, contact_forces_;
+  ContactStatistics contact_stats_;
   mutable StepTimers timers_;
   double time_ = 0.0;
   double dt_prev_ = 0.0;

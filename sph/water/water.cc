@@ -5,6 +5,7 @@
 
 #include "sph/boundary/walls.h"
 #include "sph/core/kernel_correction.h"
+#include "sph/core/occluder.h"
 
 namespace caisson::sph {
 
@@ -181,6 +182,7 @@ RateStatistics WaterModel<dim>::compute_rates(WaterPhase<dim>& w, const CellGrid
   const Mat<dim>* L = w.L.data();
   const Vec<dim>* grad_rho = w.grad_rho.data();
 
+  const Visibility<dim> vis = visibility<dim>(w, w);
   RateStatistics stats;
 #pragma omp parallel
   {
@@ -204,8 +206,8 @@ RateStatistics WaterModel<dim>::compute_rates(WaterPhase<dim>& w, const CellGrid
       Vec<dim> acc_p = Vec<dim>::Zero(); // the pressure terms alone (a mixture's soil uses them)
       double drho = 0.0;
 
-      for_each_neighbour(
-          grid, water_cells, xa, support2, [&](int jb, const Vec<dim>& xab, double r2) {
+      for_each_visible_neighbour(
+          grid, water_cells, xa, a, support2, vis, [&](int jb, const Vec<dim>& xab, double r2) {
             const auto b = static_cast<std::size_t>(jb);
             if (b == a)
               return;
@@ -238,30 +240,30 @@ RateStatistics WaterModel<dim>::compute_rates(WaterPhase<dim>& w, const CellGrid
 
       if (walls != nullptr) {
         const WallPhase<dim>& wl = *walls;
-        for_each_neighbour(
-            grid, *wall_cells, xa, support2, [&](int jw, const Vec<dim>& xab, double r2) {
-              const auto b = static_cast<std::size_t>(jw);
-              const double f = kernel.f(std::sqrt(r2));
-              const double mb = wl.m[b];
-              const double rhob = wl.rho[b];
-              // continuity with the wall's own velocity; the wall stands for the mixture next
-              // to it, of the particle's own porosity
-              drho += na * mb * (va - wl.v_wall[b]).dot(xab) * f;
-              const Vec<dim> vab = va - wl.v_visc[b];
-              const double vx = vab.dot(xab);
-              const double inv_r2e = 1.0 / (r2 + eta2);
-              double pi = 0.0;
-              if (vx < 0.0) {
-                const double mu = h * vx * inv_r2e;
-                pi = -alpha * (ca + wl.c[b]) * mu / (rhoa + rhob);
-              }
-              const double lam = nu4 * r2 * f * inv_r2e / (rhoa + rhob);
-              acc += mb * (lam * vab - (pi * f) * xab);
-              if (kgc)
-                acc_p -= ((mb * (pa + wl.p_rho2[b])) * f) * (La * xab);
-              else
-                acc_p -= (mb * (pa + wl.p_rho2[b]) * f) * xab;
-            });
+        for_each_neighbour(grid, *wall_cells, xa, support2,
+                           [&](int jw, const Vec<dim>& xab, double r2) {
+                             const auto b = static_cast<std::size_t>(jw);
+                             const double f = kernel.f(std::sqrt(r2));
+                             const double mb = wl.m[b];
+                             const double rhob = wl.rho[b];
+                             // continuity with the wall's own velocity; the wall stands for the
+                             // mixture next to it, of the particle's own porosity
+                             drho += na * mb * (va - wl.v_wall[b]).dot(xab) * f;
+                             const Vec<dim> vab = va - wl.v_visc[b];
+                             const double vx = vab.dot(xab);
+                             const double inv_r2e = 1.0 / (r2 + eta2);
+                             double pi = 0.0;
+                             if (vx < 0.0) {
+                               const double mu = h * vx * inv_r2e;
+                               pi = -alpha * (ca + wl.c[b]) * mu / (rhoa + rhob);
+                             }
+                             const double lam = nu4 * r2 * f * inv_r2e / (rhoa + rhob);
+                             acc += mb * (lam * vab - (pi * f) * xab);
+                             if (kgc)
+                               acc_p -= ((mb * (pa + wl.p_rho2[b])) * f) * (La * xab);
+                             else
+                               acc_p -= (mb * (pa + wl.p_rho2[b]) * f) * xab;
+                           });
       }
 
       acc += acc_p + gravity_;
@@ -297,7 +299,8 @@ void WaterModel<dim>::compute_gradient_correction(WaterPhase<dim>& w, const Cell
   w.volume.resize(w.size());
   for (std::size_t b = 0; b < w.size(); ++b)
     w.volume[b] = w.m[b] / w.rho[b];
-  add_correction_moments(w.L, w.x, grid, water_cells, w.volume.data(), kernel);
+  add_correction_moments(w.L, w.x, grid, water_cells, w.volume.data(), kernel,
+                         visibility<dim>(w, w));
   if (walls != nullptr)
     add_correction_moments(w.L, w.x, grid, *wall_cells, walls->volume.data(), kernel);
   invert_correction(w.L);
@@ -318,22 +321,21 @@ void WaterModel<dim>::compute_density_gradient(WaterPhase<dim>& w, const CellGri
   for (long ia = 0; ia < n; ++ia) {
     const auto a = static_cast<std::size_t>(ia);
     Vec<dim> g = Vec<dim>::Zero();
-    for_each_neighbour(grid, water_cells, w.x[a], kernel.support2(),
-                       [&](int jb, const Vec<dim>& xab, double r2) {
-                         const auto b = static_cast<std::size_t>(jb);
-                         g += (w.volume[b] * (rho_diff[b] - rho_diff[a]) * kernel.f(std::sqrt(r2))) *
-                              xab;
-                       });
+    for_each_visible_neighbour(
+        grid, water_cells, w.x[a], a, kernel.support2(), visibility<dim>(w, w),
+        [&](int jb, const Vec<dim>& xab, double r2) {
+          const auto b = static_cast<std::size_t>(jb);
+          g += (w.volume[b] * (rho_diff[b] - rho_diff[a]) * kernel.f(std::sqrt(r2))) * xab;
+        });
     // The wall dummies carry the (intrinsic) density extrapolated from the water, which continues
     // the hydrostatic gradient into the wall (rho_diff is that density for Antuono's term).
     if (walls != nullptr)
-      for_each_neighbour(grid, *wall_cells, w.x[a], kernel.support2(),
-                         [&](int jw, const Vec<dim>& xab, double r2) {
-                           const auto b = static_cast<std::size_t>(jw);
-                           g += (walls->volume[b] * (walls->rho[b] - rho_diff[a]) *
-                                 kernel.f(std::sqrt(r2))) *
-                                xab;
-                         });
+      for_each_neighbour(
+          grid, *wall_cells, w.x[a], kernel.support2(),
+          [&](int jw, const Vec<dim>& xab, double r2) {
+            const auto b = static_cast<std::size_t>(jw);
+            g += (walls->volume[b] * (walls->rho[b] - rho_diff[a]) * kernel.f(std::sqrt(r2))) * xab;
+          });
     w.grad_rho[a] = w.L[a] * g;
   }
 }
@@ -348,13 +350,13 @@ void WaterModel<dim>::shepard_filter(WaterPhase<dim>& w, const CellGrid<dim>& gr
   for (long ia = 0; ia < n; ++ia) {
     const auto a = static_cast<std::size_t>(ia);
     double num = 0.0, den = 0.0;
-    for_each_neighbour(grid, water_cells, w.x[a], kernel.support2(),
-                       [&](int jb, const Vec<dim>&, double r2) {
-                         const auto b = static_cast<std::size_t>(jb);
-                         const double wab = kernel.w(std::sqrt(r2));
-                         num += w.m[b] * wab;
-                         den += w.m[b] / w.rho[b] * wab;
-                       });
+    for_each_visible_neighbour(grid, water_cells, w.x[a], a, kernel.support2(),
+                               visibility<dim>(w, w), [&](int jb, const Vec<dim>&, double r2) {
+                                 const auto b = static_cast<std::size_t>(jb);
+                                 const double wab = kernel.w(std::sqrt(r2));
+                                 num += w.m[b] * wab;
+                                 den += w.m[b] / w.rho[b] * wab;
+                               });
     filtered[a] = den > 0 ? num / den : w.rho[a];
   }
 #pragma omp parallel for schedule(static)

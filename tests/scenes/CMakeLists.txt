@@ -28,7 +28,8 @@ function(caisson_scene_test name scene)
   add_test(NAME ${name}:check
            COMMAND ${CAISSON_PYTHON} ${CAISSON_CHECK} ${CAISSON_TEST_OUT}/${name} ${ARG_CHECK})
   set_tests_properties(${name}:run PROPERTIES FIXTURES_SETUP ${name} LABELS "${ARG_LABELS}"
-                                              TIMEOUT ${ARG_TIMEOUT})
+                                              TIMEOUT ${ARG_TIMEOUT}
+                                              ENVIRONMENT "${CAISSON_TEST_ENVIRONMENT}")
   set_tests_properties(${name}:check PROPERTIES FIXTURES_REQUIRED ${name}
                                                 LABELS "${ARG_LABELS}")
 endfunction()
@@ -39,7 +40,8 @@ function(caisson_input_test name code text)
   add_test(NAME ${name}
            COMMAND ${CAISSON_PYTHON} ${CAISSON_EXPECT_FAILURE} ${code} ${text} --
                    $<TARGET_FILE:caisson-sim> ${ARGN})
-  set_tests_properties(${name} PROPERTIES LABELS input TIMEOUT 120)
+  set_tests_properties(${name} PROPERTIES LABELS input TIMEOUT 120
+                                           ENVIRONMENT "${CAISSON_TEST_ENVIRONMENT}")
 endfunction()
 
 # ---- water --------------------------------------------------------------------------------

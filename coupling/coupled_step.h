@@ -1,0 +1,39 @@
+#pragma once
+/// @file
+/// One step of a coupled particle–structure run, in order.  `StructureT` is anything with
+/// surface() (a ContactSurface, world frame), set_contact_forces(points, forces) and
+/// advance(t, dt): coupling::Structure (rigid caisson, FE caisson) or coupling::RigidPolygon.
+
+#include <algorithm>
+
+#include "sph/solver/system.h"
+
+namespace caisson::coupling {
+
+template <class StructureT>
+sph::TimeStepChoice coupled_step(sph::ParticleSystem<2>& sph, StructureT& structure,
+                                 double end_time) {
+  // 1. Structure -> SPH: the current contact surface (rigid motion, FE deformation).
+  sph.set_structure_surface(structure.surface());
+  // 2. SPH: neighbours (and the particles next to the structure), then every rate: densities,
+  //    pressures, stresses, forces, pore-pressure terms, drag operator.
+  sph.update_neighbours();
+  sph.compute_rates();
+  // 3. The step: every criterion of the particles and the contact.
+  sph::TimeStepChoice choice = sph.choose_time_step();
+  const double left = end_time - sph.time();
+  if (choice.dt > left && left > 0)
+    choice.dt = left;
+  // 4. Contact (eqs 20-22): the particles' contact forces; their reactions go to the structure
+  //    (FE: mapped to the boundary quadrature points).
+  sph.apply_contact(choice.dt);
+  structure.set_contact_forces(sph.contact_points(), sph.contact_forces());
+  // 5. The structure advances: rigid motion, FE solve.
+  structure.advance(sph.time(), choice.dt);
+  // 6. The particles advance (kick, implicit drag, drift) and are checked.
+  sph.integrate(choice.dt, choice.criterion);
+  sph.check_state();
+  return choice;
+}
+
+} // namespace caisson::coupling
