@@ -6,7 +6,7 @@ set -euo pipefail
 cd "$(dirname "$0")"
 ./scripts/install-dependencies.sh
 ./scripts/build.sh
-scene="apps/scenes/dam_break.prm"
+scene="apps/scenes/caisson.prm"
 if [ $# -gt 0 ] && [[ "$1" != -* ]]; then
   scene="$1"
   shift

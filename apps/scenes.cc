@@ -15,11 +15,14 @@ std::unique_ptr<Scene> make_saturated_column_scene();
 std::unique_ptr<Scene> make_consolidation_scene();
 std::unique_ptr<Scene> make_footing_scene();
 std::unique_ptr<Scene> make_cantilever_scene();
+std::unique_ptr<Scene> make_elastic_plate_scene();
+std::unique_ptr<Scene> make_caisson_scene();
 
 namespace {
 using Factory = std::unique_ptr<Scene> (*)();
 const std::vector<std::pair<std::string, Factory>>& registry() {
   static const std::vector<std::pair<std::string, Factory>> r = {
+      {"caisson", make_caisson_scene},
       {"hydrostatic", make_hydrostatic_scene},
       {"dam_break", make_dam_break_scene},
       {"geostatic", make_geostatic_scene},
@@ -28,6 +31,7 @@ const std::vector<std::pair<std::string, Factory>>& registry() {
       {"consolidation", make_consolidation_scene},
       {"footing", make_footing_scene},
       {"cantilever", make_cantilever_scene},
+      {"elastic_plate", make_elastic_plate_scene},
   };
   return r;
 }

@@ -179,6 +179,11 @@ void FemStructure::advance(const double t, const double dt) {
     ++d.n_solves;
     std::vector<double> u = d.elastic->interface_displacements();
     const double interval = d.frame.time() - d.last_solve_time;
+    if (d.parameters.relaxation_time > 0 && d.n_solves > 1) {
+      const double beta = std::min(1.0, interval / d.parameters.relaxation_time);
+      for (std::size_t i = 0; i < u.size(); ++i)
+        u[i] = d.u[i] + beta * (u[i] - d.u[i]);
+    }
     for (std::size_t i = 0; i < u.size(); ++i)
       d.rate[i] = interval > 0 ? (u[i] - d.u[i]) / interval : 0.0;
     d.u = std::move(u);

@@ -137,6 +137,10 @@ void FemStructureParameters::declare(ParameterVisitor& v) {
   v.flag("average_loads", average_loads,
          "with solve_every > 1: the FE load is the mean of the contact loads of the steps since "
          "the last solve (true) or the load of the solve step alone (false)");
+  v.real("relaxation_time", relaxation_time, "s", Range::non_negative(),
+         "tau of the surface's relaxation towards the static FE solution, tau du/dt = "
+         "u_static - u (0: the surface takes the static solution at once; see coupling/"
+         "structure.h)");
 }
 
 void FemStructureParameters::check(const std::string& section) const {

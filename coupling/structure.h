@@ -118,6 +118,13 @@ struct FemStructureParameters {
   int output_every = 1;         ///< VTU field output at every N-th write_output() (0: never)
   double section_spacing = 1.0; ///< spacing of the section-resultant cuts along the height [m]
   bool average_loads = true;    ///< FE load = mean of the contact loads since the last solve
+  /// tau [s]: the surface displacement relaxes towards the static solution u_s of each solve,
+  /// u += min(1, interval / tau) (u_s - u) (Kelvin-Voigt dashpot beside the stiffness; the
+  /// settled state is the static one).  The quasi-static, massless FE wall under the stiff
+  /// contact penalty is a feedback loop of gain C M / dt^2 (C the wall's compliance, M the
+  /// contact mass), far above 1 for a soft wall; with tau the gain is C M / (tau dt).  Stresses
+  /// and section resultants are those of the static solution.
+  double relaxation_time = 0.0;
 
   /// Declares (or reads) every entry; the caller enters the section.
   void declare(ParameterVisitor& v);

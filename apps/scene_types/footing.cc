@@ -87,7 +87,9 @@ public:
   }
 
   std::vector<double> values() override {
-    const double settlement = -footing_->displacement()[1];
+    // settlement of the footing base below the soil surface y = soil_depth (the base starts at
+    // the contact distance above it)
+    const double settlement = -footing_->displacement()[1] - system_->contact->contact_distance();
     // the soil pushes the footing up: the vertical reaction on the half footing per width B/2
     const double q = footing_->force()[1] / (0.5 * width_);
     s_.push_back(settlement);

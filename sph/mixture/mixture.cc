@@ -2,6 +2,9 @@
 
 #include <omp.h>
 
+#include <Eigen/SparseCholesky>
+#include <Eigen/SparseCore>
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -22,6 +25,10 @@ void MixtureParameters::declare(ParameterVisitor& v) {
            "the step by the drag relaxation time)");
   v.real("solver_tolerance", solver_tolerance, "-", Range::open(0.0, 1e-2),
          "Relative residual of the implicit drag solve");
+  v.choice("drag_solver", drag_solver, {"cg", "direct"},
+           "Linear solver of the implicit drag: cg (Jacobi-preconditioned conjugate gradients) "
+           "on the matrix-free operator, or direct (sparse LDL^T of the assembled matrix, exact; "
+           "about 7 times slower than cg at the caisson scene's size)");
   v.integer("max_iterations", max_iterations, Range::closed(1, 1e6),
             "Largest number of iterations of the implicit drag solve");
   v.real("min_porosity", min_porosity, "-", Range::open(0.0, 1.0),
@@ -379,38 +386,83 @@ void MixtureModel<dim>::solve_drag(SoilPhase<dim>& soil, WaterPhase<dim>& water,
       s += x[k].dot(y[k]);
     return s;
   };
-  apply(u, ap);
-  for (std::size_t k = 0; k < n; ++k) {
-    r[k] = b[k] - ap[k];
-    z[k] = inv_diag[k] * r[k];
-    p[k] = z[k];
-  }
-  const double b_norm = std::max(std::sqrt(dot(b, b)), 1e-300);
-  double rz = dot(r, z);
-  double r_norm = std::sqrt(dot(r, r));
   int it = 0;
-  const double target = params_.solver_tolerance * b_norm;
-  while (r_norm > target && it < params_.max_iterations) {
-    apply(p, ap);
-    const double alpha = rz / dot(p, ap);
-    for (std::size_t k = 0; k < n; ++k) {
-      u[k] += alpha * p[k];
-      r[k] -= alpha * ap[k];
-      z[k] = inv_diag[k] * r[k];
-    }
-    const double rz_new = dot(r, z);
-    const double beta = rz_new / rz;
-    rz = rz_new;
+  double r_norm = 0.0;
+  const double b_norm = std::max(std::sqrt(dot(b, b)), 1e-300);
+  if (params_.drag_solver == "direct") {
+    // K = M + kick B^T D B assembled (the same operator apply() applies), factorised, solved for
+    // each component.
+    using SpMat = Eigen::SparseMatrix<double>;
+    const std::size_t n_rows = d_.size();
+    std::vector<Eigen::Triplet<double>> t;
+    t.reserve(weight_.size());
+    for (std::size_t i = 0; i < n_rows; ++i)
+      for (int q = row_start_[i]; q < row_start_[i + 1]; ++q)
+        t.emplace_back(static_cast<int>(i), col_[static_cast<std::size_t>(q)],
+                       weight_[static_cast<std::size_t>(q)]);
+    SpMat bm(static_cast<Eigen::Index>(n_rows), static_cast<Eigen::Index>(n));
+    bm.setFromTriplets(t.begin(), t.end());
+    Eigen::VectorXd dk(static_cast<Eigen::Index>(n_rows));
+    for (std::size_t i = 0; i < n_rows; ++i)
+      dk[static_cast<Eigen::Index>(i)] = kick * d_[i];
+    SpMat k_mat = SpMat(bm.transpose() * dk.asDiagonal() * bm);
     for (std::size_t k = 0; k < n; ++k)
-      p[k] = z[k] + beta * p[k];
+      k_mat.coeffRef(static_cast<Eigen::Index>(k), static_cast<Eigen::Index>(k)) += mass[k];
+    Eigen::VectorXd rhs(static_cast<Eigen::Index>(n));
+    {
+      Eigen::SimplicialLDLT<SpMat> ldlt(k_mat);
+      if (ldlt.info() != Eigen::Success)
+        throw InstabilityError("Unstable: the direct drag factorisation failed (the drag "
+                               "matrix is not positive definite).");
+      for (int d = 0; d < dim; ++d) {
+        for (std::size_t k = 0; k < n; ++k)
+          rhs[static_cast<Eigen::Index>(k)] = b[k][d];
+        const Eigen::VectorXd sol = ldlt.solve(rhs);
+        for (std::size_t k = 0; k < n; ++k)
+          u[k][d] = sol[static_cast<Eigen::Index>(k)];
+      }
+      it = 1;
+    }
+    apply(u, ap);
+    for (std::size_t k = 0; k < n; ++k)
+      r[k] = b[k] - ap[k];
     r_norm = std::sqrt(dot(r, r));
-    ++it;
+  } else {
+    const auto precondition = [&]() {
+      for (std::size_t k = 0; k < n; ++k)
+        z[k] = inv_diag[k] * r[k];
+    };
+    apply(u, ap);
+    for (std::size_t k = 0; k < n; ++k)
+      r[k] = b[k] - ap[k];
+    precondition();
+    for (std::size_t k = 0; k < n; ++k)
+      p[k] = z[k];
+    double rz = dot(r, z);
+    r_norm = std::sqrt(dot(r, r));
+    const double target = params_.solver_tolerance * b_norm;
+    while (r_norm > target && it < params_.max_iterations) {
+      apply(p, ap);
+      const double alpha = rz / dot(p, ap);
+      for (std::size_t k = 0; k < n; ++k) {
+        u[k] += alpha * p[k];
+        r[k] -= alpha * ap[k];
+      }
+      precondition();
+      const double rz_new = dot(r, z);
+      const double beta = rz_new / rz;
+      rz = rz_new;
+      for (std::size_t k = 0; k < n; ++k)
+        p[k] = z[k] + beta * p[k];
+      r_norm = std::sqrt(dot(r, r));
+      ++it;
+    }
+    if (r_norm > target)
+      throw InstabilityError(
+          "Unstable: the implicit drag solve did not converge in " + std::to_string(it) +
+          " iterations (relative residual " + format_real(r_norm / b_norm) +
+          ", Mixture/solver_tolerance = " + format_real(params_.solver_tolerance) + ").");
   }
-  if (r_norm > target)
-    throw InstabilityError(
-        "Unstable: the implicit drag solve did not converge in " + std::to_string(it) +
-        " iterations (relative residual " + format_real(r_norm / b_norm) +
-        ", Mixture/solver_tolerance = " + format_real(params_.solver_tolerance) + ").");
   // Restore the total momentum exactly (the drag exchanges momentum, it creates none).
   Vec<dim> after = Vec<dim>::Zero();
   for (std::size_t k = 0; k < n; ++k)

@@ -55,6 +55,7 @@
 /// Drag::explicit_ adds the drag to the accelerations instead and limits the step by the
 /// relaxation time min_k m_k / (B^T D B)_kk (criterion "drag"), as the paper's scheme did.
 
+#include <string>
 #include <vector>
 
 #include "common/parameters.h"
@@ -77,8 +78,11 @@ struct MixtureParameters {
   DragIntegration drag = DragIntegration::implicit;
   double solver_tolerance = 1e-10; ///< relative residual of the implicit drag solve
   int max_iterations = 5000;       ///< of the implicit drag solve
-  double min_porosity = 0.05;      ///< lower bound of the interpolated water porosity
-  double drag_factor = 0.5;        ///< explicit drag: dt <= factor * relaxation time
+  /// Linear solver of the implicit drag: "cg" (Jacobi-preconditioned conjugate gradients, warm
+  /// started) or "direct" (sparse LDL^T of M + dt B^T D B, Eigen's SimplicialLDLT, AMD ordering).
+  std::string drag_solver = "cg";
+  double min_porosity = 0.05;        ///< lower bound of the interpolated water porosity
+  double drag_factor = 0.5;          ///< explicit drag: dt <= factor * relaxation time
   double pore_water_diffusion = 0.0; ///< fraction of delta-SPH kept in the pore water
 
   void declare(ParameterVisitor& v);
@@ -87,10 +91,10 @@ struct MixtureParameters {
 
 /// Statistics of the last implicit drag solve.
 struct DragSolveReport {
-  int iterations = 0;        ///< largest over the components
-  double residual = 0.0;     ///< largest final relative residual
+  int iterations = 0;           ///< largest over the components
+  double residual = 0.0;        ///< largest final relative residual
   double relaxation_time = 0.0; ///< min_k m_k / (B^T D B)_kk over both phases [s]
-  std::size_t pairs = 0;     ///< entries of B
+  std::size_t pairs = 0;        ///< entries of B
 };
 
 template <int dim>
@@ -133,7 +137,6 @@ public:
   double relaxation_time() const { return report_.relaxation_time; }
   const DragSolveReport& report() const { return report_; }
 
-
 private:
   MixtureParameters params_;
   double grain_density_, water_density_, gravity_;
@@ -148,7 +151,7 @@ private:
   std::vector<double> d_; ///< V_i C_i per row
   // the transpose: for every column, the indices into col_/weight_ of its entries, and rows
   std::vector<int> col_start_, col_entry_, entry_row_;
-  std::vector<double> diag_; ///< (B^T D B)_kk
+  std::vector<double> diag_;              ///< (B^T D B)_kk
   std::vector<double> transposed_weight_; ///< weight_ in column order
   std::vector<int> transposed_row_;       ///< the row of each entry, in column order
   mutable std::vector<Vec<dim>> r_;       ///< scratch: D B x

@@ -87,6 +87,11 @@ public:
   /// x0, y0, ... (world frame) [m], [N per m out of plane].
   const std::vector<double>& contact_points() const { return contact_points_; }
   const std::vector<double>& contact_forces() const { return contact_forces_; }
+  /// The number of contacts of the water phase in the last apply_contact(): the first
+  /// 2 * contact_water_count() entries of contact_points() and contact_forces() are the water's,
+  /// the rest the soil's.
+  std::size_t contact_water_count() const { return contact_water_count_; }
+  const ContactStatistics& contact_statistics() const { return contact_stats_; }
 
   /// Advances every phase by dt (leapfrog) and the clock; `criterion` names the time-step
   /// criterion that set dt (it appears in instability messages).
@@ -135,6 +140,7 @@ private:
   SystemRates rates_;
   std::vector<double> contact_points_, contact_forces_;
   ContactStatistics contact_stats_;
+  std::size_t contact_water_count_ = 0;
   mutable StepTimers timers_;
   double time_ = 0.0;
   double dt_prev_ = 0.0;

@@ -154,3 +154,71 @@ caisson_scene_test(stability_permeability_low consolidation.prm
   SET Consolidation/dx=0.1 Mixture/hydraulic_conductivity=1e-9
       Consolidation/end_time_factor=2e-6 "Consolidation/compare_at=1e-6" Output/plots=false
   CHECK --expect "steps > 1000" LABELS stability)
+
+# ---- structure contact --------------------------------------------------------------------
+# Smooth rigid strip footing into weightless cohesive soil (validation.md section 5), dx = B/20
+# (1500 particles): q_u / c against Prandtl's N_c = 5.142, bound 10% (measured 5.44, 5.7%).
+caisson_scene_test(footing footing.prm
+  SET Output/particle_interval=2
+  CHECK --expect "errors.bearing_capacity_rel < 0.10" --columns settlement,q_over_c
+        --png footing_load_settlement.png)
+
+# ---- the caisson (reduced size: 72 m x 48 m soil, outer face at 21.6 m, dx = 2.4 m) ------------
+set(CAISSON_SMALL Caisson/soil_width=72 Caisson/soil_depth=48 Structure/Geometry/x_outer=21.6
+    Structure/Geometry/height=24 "Structure/Motion/tip_position=21.6,48"
+    Caisson/excavation_start=4.8 Output/particle_interval=0 Output/timeseries_interval=0.2)
+# Sinking with excavation to 6.5 m (excavation from 4.8 m; the run stops at 8.26 m with a
+# density-ratio instability under the bevel, docs/caisson.md): the run completes, soil is removed, the water replenishment
+# conserves momentum (eq 27) to round-off, the blade resistance is positive, EPWP under the
+# blade is positive (compression under the advancing blade).
+caisson_scene_test(caisson_small caisson.prm
+  SET ${CAISSON_SMALL} Caisson/final_depth=6.5 "Caisson/report_depths=4,6.5"
+  CHECK --expect "removed_soil_particles > 10" --expect "excavation_momentum_error < 1e-6"
+        --expect "reports.d6.5m.blade_resistance > 0" --expect "reports.d4m.epwp_blade > 0"
+        --columns depth,total_resistance,epwp_blade,soil_particles
+        --png caisson_sidewall_pressure.png --png caisson_resistance.png
+  TIMEOUT 900)
+# Stability (issue 6): sinking at 10 m/s, k = 1e-9 m/s, a 100 times stiffer soil.
+caisson_scene_test(stability_caisson_fast caisson.prm
+  SET ${CAISSON_SMALL} Caisson/final_depth=8 "Caisson/report_depths=8"
+      "Structure/Motion/velocity_schedule=0:-10" Output/plots=false
+  CHECK --expect "final_blade_depth > 7.99" LABELS stability TIMEOUT 900)
+caisson_scene_test(stability_caisson_low_permeability caisson.prm
+  SET ${CAISSON_SMALL} Caisson/final_depth=4 "Caisson/report_depths=4"
+      Mixture/hydraulic_conductivity=1e-9 Output/plots=false
+  CHECK --expect "final_blade_depth > 3.99" LABELS stability TIMEOUT 900)
+caisson_scene_test(stability_caisson_stiff_soil caisson.prm
+  SET ${CAISSON_SMALL} Caisson/final_depth=0.5 "Caisson/report_depths=0.5"
+      Soil/youngs_modulus=4.5e9 Output/plots=false
+  CHECK --expect "final_blade_depth > 0.49" LABELS stability TIMEOUT 900)
+# Rigid against deformable (issue 5): the same reduced scene to 2 m with the rigid caisson and
+# with a very stiff FE caisson (E = 3e13 Pa), resistances averaged over the whole 2 m.  Measured:
+# EPWP under the blade 0.76% apart, total resistance 1.6%, blade resistance 1.3%, outer friction
+# 2.4% (a rigid run with the tip moved by 1e-6 m differs by 1e-6: the difference is systematic,
+# not chaotic; not yet explained, see docs/caisson.md).  Bounds: 1% on the EPWP, 3% on the total.
+set(CAISSON_MODE_CASE ${CAISSON_SMALL} Caisson/final_depth=2 "Caisson/report_depths=2"
+    Caisson/averaging_window=2 Output/plots=false)
+caisson_scene_test(caisson_mode_rigid caisson.prm SET ${CAISSON_MODE_CASE} Structure/kind=rigid
+  CHECK --expect "final_blade_depth > 1.99" TIMEOUT 900)
+caisson_scene_test(caisson_mode_fem_stiff caisson.prm
+  SET ${CAISSON_MODE_CASE} Structure/kind=fem Structure/youngs_modulus=3e13
+  CHECK --expect "final_blade_depth > 1.99" TIMEOUT 900)
+add_test(NAME caisson_rigid_vs_fem:compare
+         COMMAND ${CAISSON_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/compare_runs.py
+                 ${CAISSON_TEST_OUT}/caisson_mode_rigid ${CAISSON_TEST_OUT}/caisson_mode_fem_stiff
+                 reports.d2m.epwp_blade:0.01 reports.d2m.total_resistance:0.03)
+set_tests_properties(caisson_rigid_vs_fem:compare PROPERTIES
+                     FIXTURES_REQUIRED "caisson_mode_rigid;caisson_mode_fem_stiff"
+                     LABELS validation)
+# A soft FE caisson (E = 3e7 Pa, 24 m wall) is not stable under the stiff contact: it stops
+# with a message that names the cause (measured: the contact step collapses without
+# relaxation; with Structure/FE/relaxation_time = 5 s a water particle under the blade is
+# crushed, density ratio 7.3 at 0.86 s).
+set(CAISSON_SMALL_ARGS)
+foreach(s ${CAISSON_MODE_CASE})
+  list(APPEND CAISSON_SMALL_ARGS --set ${s})
+endforeach()
+caisson_input_test(stability:caisson_soft_fem 3 "Unstable"
+  ${CAISSON_SCENES}/caisson.prm ${CAISSON_SMALL_ARGS} --set Structure/kind=fem
+  --set Structure/youngs_modulus=3e7 --output ${CAISSON_TEST_OUT}/soft_fem)
+set_tests_properties(stability:caisson_soft_fem PROPERTIES LABELS stability TIMEOUT 600)

@@ -18,3 +18,14 @@ caisson_input_test(input:cantilever_youngs_modulus 2
 caisson_input_test(input:cantilever_meshes 2
   "Parameter 'Study/meshes' = '8x3': entry '8x3' has an odd NY; NY must be even"
   ${CAISSON_SCENES}/cantilever.prm --set Study/meshes=8x3 --output ${CAISSON_TEST_OUT}/bad)
+
+# ---- FE-SPH coupling ----------------------------------------------------------------------
+# Water column on a clamped elastic plate (validation.md, "Water column on a clamped elastic
+# plate"), at dx = 0.04 (25 x 25 particles, ~5 s on one thread): mid-span deflection against
+# Timoshenko's clamped strip under q = W/L, bound 5% (measured 1.0%), and the mean contact force
+# on the plate against the water weight, bound 1% (measured 0.6%, the walls' corner share).
+caisson_scene_test(elastic_plate elastic_plate.prm
+  SET ElasticPlate/dx=0.04 Output/particle_interval=1.0
+  CHECK --expect "errors.deflection_rel < 0.05" --expect "errors.contact_force_rel < 0.01"
+        --columns mid_deflection,contact_force,water_weight --png elastic_plate.png
+  TIMEOUT 300)

@@ -3,6 +3,8 @@
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <cstdint>
+#include <string>
 
 #include "sph/core/lattice.h"
 #include "sph/solver/system.h"
@@ -18,7 +20,9 @@ struct Block {
   double dx = 0.05;
 };
 
-Block make_block(double k, double water_above = 0.0, DragIntegration drag = DragIntegration::implicit) {
+Block make_block(double k, double water_above = 0.0,
+                 DragIntegration drag = DragIntegration::implicit,
+                 const std::string& solver = "cg") {
   Block b;
   KernelParameters kp;
   TimeSteppingParameters tp;
@@ -32,6 +36,7 @@ Block make_block(double k, double water_above = 0.0, DragIntegration drag = Drag
   MixtureParameters mp;
   mp.hydraulic_conductivity = k;
   mp.drag = drag;
+  mp.drag_solver = solver;
   s.soil_model = std::make_unique<SoilModel<2>>(sp, s.gravity(), b.dx);
   s.water_model = std::make_unique<WaterModel<2>>(wp, s.gravity(), 1.0 + water_above);
   s.mixture = std::make_unique<MixtureModel<2>>(mp, sp.grain_density, wp.reference_density, 9.81);
@@ -82,8 +87,7 @@ TEST_CASE("Water porosity is the soil's inside, 1 in free water, and not biased 
   CHECK(edge < 1e-12);
 }
 
-TEST_CASE("The drag conserves momentum and leaves co-moving motion alone",
-          "[sph][mixture][drag]") {
+TEST_CASE("The drag conserves momentum and leaves co-moving motion alone", "[sph][mixture][drag]") {
   auto b = make_block(1e-6);
   auto& s = *b.sys;
   // A co-moving field with curvature: v = (y^2, x^2) on both phases.  The pair form
@@ -163,4 +167,38 @@ TEST_CASE("Implicit drag reaches the Darcy balance for any step", "[sph][mixture
     // 2%: the Shepard weights of the lattice (measured 1.1%, the same for every dt)
     CHECK(rel == Approx(darcy).epsilon(0.02));
   }
+}
+
+TEST_CASE("The CG drag solve agrees with the direct (LDL^T) solve", "[sph][mixture][drag]") {
+  // The same random relative velocities and a stiff drag (dt = 1e4 relaxation times): the
+  // matrix-free Jacobi-CG solve (tolerance 1e-10) and the exact sparse LDL^T of the assembled
+  // matrix give the same velocities to ~ the CG tolerance times the condition number.
+  std::vector<Vec<2>> result[2];
+  const char* solvers[2] = {"cg", "direct"};
+  for (int k = 0; k < 2; ++k) {
+    auto b = make_block(1e-6, 0.2, DragIntegration::implicit, solvers[k]);
+    auto& s = *b.sys;
+    std::uint64_t state = 12345;
+    auto rnd = [&]() {
+      state = state * 6364136223846793005ULL + 1442695040888963407ULL;
+      return static_cast<double>(state >> 11) / 9007199254740992.0 - 0.5;
+    };
+    for (auto& v : s.soil->v_half)
+      v = Vec<2>(rnd(), rnd());
+    for (auto& v : s.water->v_half)
+      v = Vec<2>(rnd(), rnd());
+    s.update_neighbours();
+    s.compute_rates();
+    s.mixture->solve_drag(*s.soil, *s.water, nullptr, 1e-3);
+    result[k] = s.soil->v_half;
+    result[k].insert(result[k].end(), s.water->v_half.begin(), s.water->v_half.end());
+  }
+  REQUIRE(result[0].size() == result[1].size());
+  double diff = 0, scale = 0;
+  for (std::size_t i = 0; i < result[0].size(); ++i) {
+    diff = std::max(diff, (result[0][i] - result[1][i]).norm());
+    scale = std::max(scale, result[1][i].norm());
+  }
+  CHECK(scale > 1e-3);
+  CHECK(diff < 1e-6 * std::max(scale, 1.0));
 }

@@ -1,0 +1,407 @@
+// PlateStructure (coupling/plate_structure.h): the clamped elastic plate of the elastic_plate
+// scene.  Includes the deal.II headers that the header keeps out.
+#include "coupling/plate_structure.h"
+
+#include <deal.II/base/point.h>
+#include <deal.II/grid/grid_generator.h>
+#include <deal.II/grid/tria.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+#include "common/error.h"
+#include "fem/elastic_structure.h"
+
+namespace caisson::coupling {
+
+namespace {
+
+std::string with_section(const std::string& section, const std::string& key) {
+  return section.empty() ? key : section + "/" + key;
+}
+
+/// The top-face boundary id of subdivided_hyper_rectangle(..., colorize = true): y = max.
+constexpr dealii::types::boundary_id top_id = 3;
+
+} // namespace
+
+// ---- parameters -------------------------------------------------------------------------------
+
+fem::ElasticParameters PlateParameters::default_elastic() {
+  fem::ElasticParameters e;
+  e.youngs_modulus = 2e9;
+  e.poisson_ratio = 0.3;
+  e.density = 0.0;
+  e.fe_degree = 2;
+  e.plane = "strain";
+  e.solver = "direct";
+  return e;
+}
+
+void PlateParameters::declare(ParameterVisitor& v) {
+  v.real("span", span, "m", Range::positive(),
+         "distance L between the clamped ends (the inner width of the tank)");
+  v.real("thickness", thickness, "m", Range::positive(),
+         "plate thickness t; the top face (the tank bottom) is at y = 0, the bottom at y = -t");
+  v.integer("cells_along", cells_along, Range::closed(1, 10000),
+            "cells along the span (before Plate/refinements)");
+  v.integer("cells_across", cells_across, Range::closed(1, 1000),
+            "cells through the thickness (before Plate/refinements)");
+  elastic.declare(v);
+  v.integer("solve_every", solve_every, Range::at_least(1),
+            "FE solve at every m-th coupling step (the first included); between solves the "
+            "displacement is held");
+  v.flag("average_loads", average_loads,
+         "with solve_every > 1: the FE load is the mean of the contact loads of the steps since "
+         "the last solve (true) or the load of the solve step alone (false)");
+  v.real("spreading_factor", spreading_factor, "-", Range::positive(),
+         "spreading length h of the contact forces along the top face, in particle spacings "
+         "(the support radius is 2h)");
+  v.real("relaxation_time", relaxation_time, "s", Range::non_negative(),
+         "tau of the relaxation of the plate towards its static solution, tau du/dt = "
+         "u_static - u (a dashpot k tau beside the stiffness; the settled state is the static "
+         "one); 0: the static solution at every solve, stable only for a stiff plate");
+}
+
+void PlateParameters::check(const std::string& section) const {
+  fem::check_declared_ranges(*this, section);
+  elastic.check(section);
+  if (elastic.gravity.size() != 2)
+    throw InputError("Parameter '" + with_section(section, "gravity") + "' = '" +
+                     format_reals(elastic.gravity) +
+                     "' must be a list of 2 comma-separated values [m/s^2] (the plate is 2D).");
+}
+
+double plate_bending_stiffness(const PlateParameters& p) {
+  const double E = p.elastic.youngs_modulus, nu = p.elastic.poisson_ratio;
+  const double E_eff = p.elastic.plane_stress() ? E : E / (1.0 - nu * nu);
+  return E_eff * p.thickness * p.thickness * p.thickness / 12.0;
+}
+
+double clamped_plate_deflection(const PlateParameters& p, const double q, const bool shear) {
+  const double L = p.span, t = p.thickness;
+  const double bending = q * L * L * L * L / (384.0 * plate_bending_stiffness(p));
+  if (!shear)
+    return bending;
+  const double G = p.elastic.youngs_modulus / (2.0 * (1.0 + p.elastic.poisson_ratio));
+  const double kappa = 5.0 / 6.0;
+  return bending + q * L * L / (8.0 * kappa * G * t);
+}
+
+// ---- PlateStructure -----------------------------------------------------------------------------
+
+/// The deal.II state.  Member order matters: the triangulation outlives the ElasticStructure.
+struct PlateStructure::Impl {
+  explicit Impl(const PlateParameters& p)
+      : parameters(p) {}
+
+  PlateParameters parameters;
+  dealii::Triangulation<2> triangulation;
+  std::unique_ptr<fem::ElasticStructure<2>> elastic;
+  std::unique_ptr<ForceMapping> force_mapping;
+  std::unique_ptr<DisplacementMapping> outline; ///< the closed plate outline
+
+  std::size_t n_top = 0;      ///< top-face vertices (the first n_top of the outline)
+  std::size_t mid_a = 0;      ///< top vertices bracketing x = L/2 ...
+  std::size_t mid_b = 0;      ///<
+  double mid_weight = 0;      ///< ... and the weight of mid_b in the interpolation
+  std::vector<double> u;      ///< displacement at the outline vertices (relaxed) [m]
+  std::vector<double> rate;   ///< (u_k - u_{k-1}) / (t_k - t_{k-1}) of the last solve [m/s]
+  std::vector<double> u_unit; ///< top-face displacement per unit pressure [m/Pa]
+  std::vector<double> u_self; ///< top-face displacement under the self-weight [m]
+  double time = 0.0;
+  double last_solve_time = 0.0;
+  long n_calls = 0;
+  long n_solves = 0;
+  double solve_seconds = 0.0;
+
+  std::vector<double> reference_points; ///< contact points in the reference configuration
+  std::vector<double> forces;           ///< contact forces on the plate
+  std::vector<double> step_tractions;   ///< tractions of the current call's load
+  std::vector<double> traction_sum;     ///< sum of the loads since the last solve
+  int n_loads = 0;
+  std::vector<double> tractions; ///< the load of the last solve
+
+  /// The top-face displacement (all of u's top entries) of the FE solution.
+  std::vector<double> top_displacements() const { return elastic->interface_displacements(); }
+
+  /// Interpolated vertical component at x = L/2 of a top-face vertex array.
+  double at_mid(const std::vector<double>& v) const {
+    return (1.0 - mid_weight) * v[2 * mid_a + 1] + mid_weight * v[2 * mid_b + 1];
+  }
+
+  void map_current_load() {
+    const std::size_t n = 2 * elastic->interface_quadrature().size();
+    if (reference_points.empty()) {
+      step_tractions.assign(n, 0.0);
+      return;
+    }
+    force_mapping->build(reference_points);
+    force_mapping->apply(forces, step_tractions);
+  }
+};
+
+PlateStructure::PlateStructure(const PlateParameters& parameters, const double particle_spacing,
+                               const double ledge_width) {
+  parameters.check();
+  if (!(particle_spacing > 0) || !std::isfinite(particle_spacing))
+    throw std::invalid_argument("PlateStructure: particle_spacing = " +
+                                format_real(particle_spacing) + " must be positive");
+  if (!(ledge_width >= 0) || !std::isfinite(ledge_width))
+    throw std::invalid_argument("PlateStructure: ledge_width = " + format_real(ledge_width) +
+                                " must be finite and >= 0");
+  impl_ = std::make_unique<Impl>(parameters);
+  Impl& d = *impl_;
+  const double L = parameters.span, t = parameters.thickness;
+
+  // Boundary ids (colorize): 0 x = 0, 1 x = L, 2 y = -t, 3 y = 0.
+  dealii::GridGenerator::subdivided_hyper_rectangle(
+      d.triangulation,
+      {static_cast<unsigned int>(parameters.cells_along),
+       static_cast<unsigned int>(parameters.cells_across)},
+      dealii::Point<2>(0.0, -t), dealii::Point<2>(L, 0.0), true);
+  d.elastic = std::make_unique<fem::ElasticStructure<2>>(
+      d.triangulation, parameters.elastic, std::vector<dealii::types::boundary_id>{top_id});
+  d.elastic->add_dirichlet_boundary(0);
+  d.elastic->add_dirichlet_boundary(1);
+  d.elastic->setup_system();
+  d.elastic->assemble_system();
+
+  // The unit-pressure solution (the FE reference, by linearity), then the self-weight state.
+  const std::size_t n_q = d.elastic->interface_quadrature().size();
+  std::vector<double> unit(2 * n_q, 0.0);
+  for (std::size_t q = 0; q < n_q; ++q)
+    unit[2 * q + 1] = -1.0;
+  d.elastic->set_interface_tractions(unit);
+  d.elastic->solve();
+  const std::vector<double> u_with_unit = d.top_displacements();
+  d.tractions.assign(2 * n_q, 0.0);
+  d.elastic->set_interface_tractions(d.tractions);
+  d.elastic->solve();
+  d.u_self = d.top_displacements();
+  d.u_unit.resize(u_with_unit.size());
+  for (std::size_t i = 0; i < u_with_unit.size(); ++i)
+    d.u_unit[i] = u_with_unit[i] - d.u_self[i];
+  d.traction_sum = d.tractions;
+
+  // The top face, walked from (L, 0) to (0, 0) (the plate on the left), closed by the bottom
+  // corners on the clamped ends.
+  const InterfacePolyline& top = d.elastic->interface_polyline();
+  d.n_top = top.n_vertices();
+  const double tol = 1e-9 * L;
+  if (top.closed || d.n_top < 2 || std::abs(top.points[0] - L) > tol ||
+      std::abs(top.points[2 * d.n_top - 2]) > tol)
+    throw std::logic_error("PlateStructure: the FE top face does not run from (L, 0) to (0, 0)");
+  InterfacePolyline outline = top;
+  outline.closed = true;
+  if (ledge_width > 0) {
+    const double e = ledge_width;
+    constexpr int ledge_id = 4;
+    outline.points.insert(outline.points.end(), {-e, 0.0, -e, -t, L + e, -t, L + e, 0.0});
+    outline.segment_boundary_id.insert(outline.segment_boundary_id.end(),
+                                       {ledge_id, 0, 2, 1, ledge_id});
+  } else {
+    outline.points.insert(outline.points.end(), {0.0, -t, L, -t});
+    outline.segment_boundary_id.insert(outline.segment_boundary_id.end(), {0, 2, 1});
+  }
+  d.outline =
+      std::make_unique<DisplacementMapping>(outline, PolylineOrientation::structure_on_left);
+
+  // The vertices bracketing the mid-span (x decreases along the top face).
+  for (std::size_t i = 0; i + 1 < d.n_top; ++i) {
+    const double xa = top.points[2 * i], xb = top.points[2 * i + 2];
+    if (xa >= 0.5 * L && xb <= 0.5 * L) {
+      d.mid_a = i;
+      d.mid_b = i + 1;
+      d.mid_weight = xa > xb ? (xa - 0.5 * L) / (xa - xb) : 0.0;
+      break;
+    }
+  }
+
+  d.u.assign(outline.points.size(), 0.0);
+  std::copy(d.u_self.begin(), d.u_self.end(), d.u.begin());
+  d.rate.assign(d.u.size(), 0.0);
+
+  ForceMappingParameters mapping;
+  mapping.spreading_length = parameters.spreading_factor * particle_spacing;
+  d.force_mapping = std::make_unique<ForceMapping>(d.elastic->interface_quadrature(), mapping);
+  d.outline->update(d.u, d.rate, RigidMotion{}, surface_);
+}
+
+PlateStructure::~PlateStructure() = default;
+
+void PlateStructure::set_contact_forces(const std::vector<double>& points,
+                                        const std::vector<double>& forces) {
+  if (points.size() != forces.size() || points.size() % 2 != 0)
+    throw std::invalid_argument("PlateStructure::set_contact_forces: points have " +
+                                std::to_string(points.size()) + " and forces " +
+                                std::to_string(forces.size()) +
+                                " entries; expected the same number, 2 per contact point");
+  for (std::size_t i = 0; i < points.size(); ++i)
+    if (!std::isfinite(points[i]) || !std::isfinite(forces[i]))
+      throw InstabilityError(
+          "Plate: contact force " + std::to_string(i / 2) + " (" + format_real(forces[i - i % 2]) +
+          ", " + format_real(forces[i - i % 2 + 1]) + ") at (" + format_real(points[i - i % 2]) +
+          ", " + format_real(points[i - i % 2 + 1]) + ") is not finite");
+  Impl& d = *impl_;
+  resultant_ = resultant(points, forces, {0.5 * d.parameters.span, 0.0});
+  // Each point back to the reference configuration: the reference point of its nearest point
+  // on the deformed surface, plus its offset from there.
+  const std::size_t n = points.size() / 2;
+  d.reference_points.resize(points.size());
+  for (std::size_t k = 0; k < n; ++k) {
+    const std::array<double, 2> p{points[2 * k], points[2 * k + 1]};
+    const SurfacePoint sp = closest_point(surface_, p);
+    const std::array<double, 2> x = surface_.point(sp.segment, sp.xi);
+    const std::array<double, 2> X = d.outline->reference_point(sp.segment, sp.xi);
+    d.reference_points[2 * k] = X[0] + (p[0] - x[0]);
+    d.reference_points[2 * k + 1] = X[1] + (p[1] - x[1]);
+  }
+  d.forces = forces;
+}
+
+void PlateStructure::advance(const double t, const double dt) {
+  if (!(dt > 0) || !std::isfinite(dt) || !std::isfinite(t))
+    throw std::invalid_argument("PlateStructure::advance: t = " + format_real(t) + ", dt = " +
+                                format_real(dt) + "; dt must be positive and both finite");
+  Impl& d = *impl_;
+  d.time = t + dt;
+  const bool solve_now = d.n_calls % d.parameters.solve_every == 0;
+  ++d.n_calls;
+  if (!d.parameters.average_loads && !solve_now) {
+    d.outline->update(d.u, d.rate, RigidMotion{}, surface_);
+    return;
+  }
+  const auto t0 = std::chrono::steady_clock::now();
+  d.map_current_load();
+  for (std::size_t i = 0; i < d.traction_sum.size(); ++i)
+    d.traction_sum[i] += d.step_tractions[i];
+  ++d.n_loads;
+  if (solve_now) {
+    const double scale = 1.0 / d.n_loads;
+    for (std::size_t i = 0; i < d.tractions.size(); ++i)
+      d.tractions[i] = d.traction_sum[i] * scale;
+    std::fill(d.traction_sum.begin(), d.traction_sum.end(), 0.0);
+    d.n_loads = 0;
+    d.elastic->set_interface_tractions(d.tractions);
+    d.elastic->solve();
+    ++d.n_solves;
+    const std::vector<double> u_static = d.top_displacements();
+    const double interval = d.time - d.last_solve_time;
+    const double tau = d.parameters.relaxation_time;
+    const double beta = tau > 0 ? std::min(1.0, interval / tau) : 1.0;
+    for (std::size_t i = 0; i < u_static.size(); ++i) {
+      const double step = beta * (u_static[i] - d.u[i]);
+      d.rate[i] = interval > 0 ? step / interval : 0.0;
+      d.u[i] += step;
+    }
+    d.last_solve_time = d.time;
+  }
+  d.solve_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  d.outline->update(d.u, d.rate, RigidMotion{}, surface_);
+}
+
+void PlateStructure::preload(const double q) {
+  if (!std::isfinite(q))
+    throw std::invalid_argument("PlateStructure::preload: q = " + format_real(q) +
+                                " must be finite");
+  Impl& d = *impl_;
+  for (std::size_t i = 0; i < d.u_self.size(); ++i)
+    d.u[i] = d.u_self[i] + q * d.u_unit[i];
+  std::fill(d.rate.begin(), d.rate.end(), 0.0);
+  for (std::size_t k = 0; 2 * k < d.tractions.size(); ++k) {
+    d.tractions[2 * k] = 0.0;
+    d.tractions[2 * k + 1] = -q;
+  }
+  d.outline->update(d.u, d.rate, RigidMotion{}, surface_);
+}
+
+double PlateStructure::deflection_at(const double x) const {
+  const Impl& d = *impl_;
+  const InterfacePolyline& top = d.outline->reference();
+  // x decreases along the top face.
+  for (std::size_t i = 0; i + 1 < d.n_top; ++i) {
+    const double xa = top.points[2 * i], xb = top.points[2 * i + 2];
+    if (x <= xa && x >= xb) {
+      const double s = xa > xb ? (xa - x) / (xa - xb) : 0.0;
+      return -((1.0 - s) * d.u[2 * i + 1] + s * d.u[2 * i + 3]);
+    }
+  }
+  return 0.0;
+}
+
+Resultant PlateStructure::traction_resultant() const {
+  return coupling::traction_resultant(impl_->elastic->interface_quadrature(), impl_->tractions,
+                                      {0.5 * impl_->parameters.span, 0.0});
+}
+
+const std::vector<double>& PlateStructure::last_tractions() const {
+  return impl_->tractions;
+}
+
+const InterfaceQuadrature& PlateStructure::interface_quadrature() const {
+  return impl_->elastic->interface_quadrature();
+}
+
+const ForceMapping& PlateStructure::force_mapping() const {
+  return *impl_->force_mapping;
+}
+
+double PlateStructure::mid_deflection() const {
+  return -impl_->at_mid(impl_->u);
+}
+
+double PlateStructure::uniform_load_deflection(const double q) const {
+  return -(impl_->at_mid(impl_->u_self) + q * impl_->at_mid(impl_->u_unit));
+}
+
+double PlateStructure::self_weight_deflection() const {
+  return -impl_->at_mid(impl_->u_self);
+}
+
+std::vector<double> PlateStructure::top_face_x() const {
+  std::vector<double> x(impl_->n_top);
+  const InterfacePolyline& top = impl_->outline->reference();
+  for (std::size_t i = 0; i < x.size(); ++i)
+    x[i] = top.points[2 * i];
+  return x;
+}
+
+std::vector<double> PlateStructure::top_face_deflection() const {
+  std::vector<double> w(impl_->n_top);
+  for (std::size_t i = 0; i < w.size(); ++i)
+    w[i] = -impl_->u[2 * i + 1];
+  return w;
+}
+
+std::vector<double> PlateStructure::uniform_load_profile(const double q) const {
+  std::vector<double> w(impl_->n_top);
+  for (std::size_t i = 0; i < w.size(); ++i)
+    w[i] = -(impl_->u_self[2 * i + 1] + q * impl_->u_unit[2 * i + 1]);
+  return w;
+}
+
+long PlateStructure::n_solves() const {
+  return impl_->n_solves;
+}
+
+double PlateStructure::solve_seconds() const {
+  return impl_->solve_seconds;
+}
+
+unsigned long long PlateStructure::n_dofs() const {
+  return impl_->elastic->n_dofs();
+}
+
+const fem::ElasticStructure<2>& PlateStructure::elastic_structure() const {
+  return *impl_->elastic;
+}
+
+const PlateParameters& PlateStructure::parameters() const {
+  return impl_->parameters;
+}
+
+} // namespace caisson::coupling
