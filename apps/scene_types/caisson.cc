@@ -57,7 +57,7 @@ struct ForceAverages {
   double time = 0;
   double outer_friction = 0, inner_friction = 0, blade = 0, water_vertical = 0;
   double soil_horizontal_outer = 0;
-  double epwp_blade = 0;
+  double epwp_blade = 0, epwp_time = 0; ///< EPWP sums over the steps with water in the box
   void clear() { *this = ForceAverages(); }
 };
 
@@ -267,7 +267,7 @@ public:
                                a.blade / t,
                                total,
                                a.water_vertical / t,
-                               a.epwp_blade / t,
+                               a.epwp_time > 0 ? a.epwp_blade / a.epwp_time : NAN,
                                static_cast<double>(system_->contact_statistics().contacts),
                                static_cast<double>(system_->soil->size()),
                                removed_mass_,
@@ -514,7 +514,10 @@ private:
       a->inner_friction += inner * dt;
       a->blade += blade * dt;
       a->water_vertical += water * dt;
-      a->epwp_blade += epwp * dt;
+      if (std::isfinite(epwp)) {
+        a->epwp_blade += epwp * dt;
+        a->epwp_time += dt;
+      }
     }
     while (next_report_ < report_depths_.size() && depth() >= report_depths_[next_report_] - 1e-9)
       write_report(report_depths_[next_report_++]);
@@ -548,7 +551,7 @@ private:
     r.inner = a.inner_friction / t;
     r.blade = a.blade / t;
     r.total = r.outer + r.inner + r.blade;
-    r.epwp_blade = a.epwp_blade / t;
+    r.epwp_blade = a.epwp_time > 0 ? a.epwp_blade / a.epwp_time : NAN;
     epwp_under_blade(&r.epwp_max);
     const double k0 = soil_.initial_k0();
     r.peak_pressure = -std::numeric_limits<double>::infinity();

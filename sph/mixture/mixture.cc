@@ -31,6 +31,9 @@ void MixtureParameters::declare(ParameterVisitor& v) {
            "about 7 times slower than cg at the caisson scene's size)");
   v.integer("max_iterations", max_iterations, Range::closed(1, 1e6),
             "Largest number of iterations of the implicit drag solve");
+  v.real("min_water_completeness", min_water_completeness, "-", Range::closed(0.0, 1.0),
+         "Lower bound of the water's kernel sum Omega = sum V W in the porosity n = 1 - S / "
+         "Omega (0 = none); keeps sparse water next to lone soil particles from a false porosity");
   v.real("min_porosity", min_porosity, "-", Range::open(0.0, 1.0),
          "Lower bound of the porosity interpolated at the water particles");
   v.real("drag_factor", drag_factor, "-", Range::open_closed(0.0, 2.0),
@@ -87,7 +90,12 @@ void MixtureModel<dim>::update_porosity(WaterPhase<dim>& water, WallPhase<dim>* 
                                });
     // n = 1 - S / Omega: the solid volume over the volume the water particles fill, so that a
     // wall or a free surface, which truncates both sums alike, leaves n at the soil's value.
-    water.n[a] = (space > 0 && solid > 0) ? std::clamp(1.0 - solid / space, n_min, 1.0) : 1.0;
+    // Omega is bounded below by min_water_completeness: where the water is sparse (a cavity, a
+    // splash next to a lone soil particle) the ratio S / Omega has no meaning and would give a
+    // false, arbitrarily small porosity (and so an arbitrarily large intrinsic density); a
+    // flat wall or free surface leaves Omega near 0.5 or above, so the bound does not act there.
+    const double omega = std::max(space, params_.min_water_completeness);
+    water.n[a] = (space > 0 && solid > 0) ? std::clamp(1.0 - solid / omega, n_min, 1.0) : 1.0;
   }
   (void)walls;
 }
