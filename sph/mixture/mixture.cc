@@ -2,6 +2,9 @@
 
 #include <omp.h>
 
+// Eigen's sparse kernels, inlined here, trip GCC 12's -Wmaybe-uninitialized inside its AVX-512
+// intrinsics (a false positive in /usr/include); silenced for this file only.
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
 #include <Eigen/SparseCholesky>
 #include <Eigen/SparseCore>
 

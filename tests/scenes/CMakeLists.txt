@@ -167,8 +167,7 @@ caisson_scene_test(footing footing.prm
 set(CAISSON_SMALL Caisson/soil_width=72 Caisson/soil_depth=48 Structure/Geometry/x_outer=21.6
     Structure/Geometry/height=24 "Structure/Motion/tip_position=21.6,48"
     Caisson/excavation_start=4.8 Output/particle_interval=0 Output/timeseries_interval=0.2)
-# Sinking with excavation to 6.5 m (excavation from 4.8 m; the run stops at 8.26 m with a
-# density-ratio instability under the bevel, docs/caisson.md): the run completes, soil is removed, the water replenishment
+# Sinking with excavation to 6.5 m (excavation from 4.8 m): the run completes, soil is removed, the water replenishment
 # conserves momentum (eq 27) to round-off, the blade resistance is positive, EPWP under the
 # blade is positive (compression under the advancing blade).
 caisson_scene_test(caisson_small caisson.prm
