@@ -81,10 +81,10 @@ struct MixtureParameters {
   /// Linear solver of the implicit drag: "cg" (Jacobi-preconditioned conjugate gradients, warm
   /// started) or "direct" (sparse LDL^T of M + dt B^T D B, Eigen's SimplicialLDLT, AMD ordering).
   std::string drag_solver = "cg";
-  double min_porosity = 0.05;        ///< lower bound of the interpolated water porosity
+  double min_porosity = 0.05;          ///< lower bound of the interpolated water porosity
   double min_water_completeness = 0.5; ///< lower bound of Omega in n = 1 - S / Omega
-  double drag_factor = 0.5;          ///< explicit drag: dt <= factor * relaxation time
-  double pore_water_diffusion = 0.0; ///< fraction of delta-SPH kept in the pore water
+  double drag_factor = 0.5;            ///< explicit drag: dt <= factor * relaxation time
+  double pore_water_diffusion = 0.0;   ///< fraction of delta-SPH kept in the pore water
 
   void declare(ParameterVisitor& v);
   void check() const;
