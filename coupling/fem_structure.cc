@@ -10,6 +10,7 @@
 
 #include "common/error.h"
 #include "common/files.h"
+#include "coupling/interface_load.h"
 #include "coupling/structure.h"
 #include "fem/elastic_structure.h"
 #include "fem/geometry.h"
@@ -42,9 +43,8 @@ struct FemStructure::Impl {
   std::vector<double> reference_points; ///< contact points in the reference configuration
   std::vector<double> frame_forces;     ///< contact forces in the structure frame
   std::vector<double> step_tractions;   ///< tractions of the current call's load
-  std::vector<double> traction_sum;     ///< sum of the loads since the last solve
-  int n_loads = 0;
-  std::vector<double> tractions; ///< the load of the last solve
+  TractionAverage load;                 ///< the loads since the last solve
+  std::vector<double> tractions;        ///< the load of the last solve
 
   std::size_t tip_vertex = 0; ///< polyline vertex at the blade tip (x_outer, 0)
   std::vector<double> section_heights;
@@ -86,7 +86,7 @@ FemStructure::FemStructure(const FemStructureParameters& parameters,
   d.rate.assign(d.u.size(), 0.0);
   d.last_solve_time = d.frame.time();
   d.tractions.assign(2 * d.elastic->interface_quadrature().size(), 0.0);
-  d.traction_sum = d.tractions;
+  d.load.reset(d.tractions.size());
 
   ForceMappingParameters mapping;
   mapping.spreading_length = parameters.spreading_factor * particle_spacing;
@@ -164,29 +164,15 @@ void FemStructure::advance(const double t, const double dt) {
   ++d.n_calls;
   if (d.parameters.average_loads || solve_now) {
     d.map_current_load();
-    for (std::size_t i = 0; i < d.traction_sum.size(); ++i)
-      d.traction_sum[i] += d.step_tractions[i];
-    ++d.n_loads;
+    d.load.add(d.step_tractions);
   }
   if (solve_now) {
-    const double scale = 1.0 / d.n_loads;
-    for (std::size_t i = 0; i < d.tractions.size(); ++i)
-      d.tractions[i] = d.traction_sum[i] * scale;
-    std::fill(d.traction_sum.begin(), d.traction_sum.end(), 0.0);
-    d.n_loads = 0;
+    d.load.take_mean(d.tractions);
     d.elastic->set_interface_tractions(d.tractions);
     d.elastic->solve();
     ++d.n_solves;
-    std::vector<double> u = d.elastic->interface_displacements();
-    const double interval = d.frame.time() - d.last_solve_time;
-    if (d.parameters.relaxation_time > 0 && d.n_solves > 1) {
-      const double beta = std::min(1.0, interval / d.parameters.relaxation_time);
-      for (std::size_t i = 0; i < u.size(); ++i)
-        u[i] = d.u[i] + beta * (u[i] - d.u[i]);
-    }
-    for (std::size_t i = 0; i < u.size(); ++i)
-      d.rate[i] = interval > 0 ? (u[i] - d.u[i]) / interval : 0.0;
-    d.u = std::move(u);
+    relax_displacement(d.u, d.rate, d.elastic->interface_displacements(),
+                       d.frame.time() - d.last_solve_time, d.parameters.relaxation_time);
     d.last_solve_time = d.frame.time();
   }
   d.displacement_mapping->update(d.u, d.rate, d.frame.motion(), surface_);

@@ -13,6 +13,7 @@
 #include <stdexcept>
 
 #include "common/error.h"
+#include "coupling/interface_load.h"
 #include "fem/elastic_structure.h"
 
 namespace caisson::coupling {
@@ -121,9 +122,8 @@ struct PlateStructure::Impl {
   std::vector<double> reference_points; ///< contact points in the reference configuration
   std::vector<double> forces;           ///< contact forces on the plate
   std::vector<double> step_tractions;   ///< tractions of the current call's load
-  std::vector<double> traction_sum;     ///< sum of the loads since the last solve
-  int n_loads = 0;
-  std::vector<double> tractions; ///< the load of the last solve
+  TractionAverage load;                 ///< the loads since the last solve
+  std::vector<double> tractions;        ///< the load of the last solve
 
   /// The top-face displacement (all of u's top entries) of the FE solution.
   std::vector<double> top_displacements() const { return elastic->interface_displacements(); }
@@ -185,7 +185,7 @@ PlateStructure::PlateStructure(const PlateParameters& parameters, const double p
   d.u_unit.resize(u_with_unit.size());
   for (std::size_t i = 0; i < u_with_unit.size(); ++i)
     d.u_unit[i] = u_with_unit[i] - d.u_self[i];
-  d.traction_sum = d.tractions;
+  d.load.reset(d.tractions.size());
 
   // The top face, walked from (L, 0) to (0, 0) (the plate on the left), closed by the bottom
   // corners on the clamped ends.
@@ -277,27 +277,14 @@ void PlateStructure::advance(const double t, const double dt) {
   }
   const auto t0 = std::chrono::steady_clock::now();
   d.map_current_load();
-  for (std::size_t i = 0; i < d.traction_sum.size(); ++i)
-    d.traction_sum[i] += d.step_tractions[i];
-  ++d.n_loads;
+  d.load.add(d.step_tractions);
   if (solve_now) {
-    const double scale = 1.0 / d.n_loads;
-    for (std::size_t i = 0; i < d.tractions.size(); ++i)
-      d.tractions[i] = d.traction_sum[i] * scale;
-    std::fill(d.traction_sum.begin(), d.traction_sum.end(), 0.0);
-    d.n_loads = 0;
+    d.load.take_mean(d.tractions);
     d.elastic->set_interface_tractions(d.tractions);
     d.elastic->solve();
     ++d.n_solves;
-    const std::vector<double> u_static = d.top_displacements();
-    const double interval = d.time - d.last_solve_time;
-    const double tau = d.parameters.relaxation_time;
-    const double beta = tau > 0 ? std::min(1.0, interval / tau) : 1.0;
-    for (std::size_t i = 0; i < u_static.size(); ++i) {
-      const double step = beta * (u_static[i] - d.u[i]);
-      d.rate[i] = interval > 0 ? step / interval : 0.0;
-      d.u[i] += step;
-    }
+    relax_displacement(d.u, d.rate, d.top_displacements(), d.time - d.last_solve_time,
+                       d.parameters.relaxation_time);
     d.last_solve_time = d.time;
   }
   d.solve_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

@@ -31,14 +31,12 @@
 #include <cmath>
 #include <fstream>
 #include <limits>
-#include <mpi.h>
 #include <omp.h>
 #include <sstream>
 #include <unordered_map>
 
-#include <deal.II/base/mpi.h>
-
 #include "apps/scene.h"
+#include "apps/scene_types/fe_setup.h"
 #include "apps/scene_types/mixture_setup.h"
 #include "apps/scene_types/soil_setup.h"
 #include "apps/scene_types/water_setup.h"
@@ -204,17 +202,8 @@ public:
     });
     initialise_saturated(sys, dx_, soil_depth_, soil_.initial_k0());
     sys.contact = std::make_unique<sph::ContactModel<2>>(contact_, dx_, sys.kernel().support());
-    if (structure_.kind == "fem") {
-      int initialised = 0;
-      MPI_Initialized(&initialised);
-      if (!initialised) {
-        static char name[] = "caisson-sim";
-        static char* args[] = {name, nullptr};
-        int argc = 1;
-        char** argv = args;
-        mpi_ = std::make_unique<dealii::Utilities::MPI::MPI_InitFinalize>(argc, argv, 1);
-      }
-    }
+    if (structure_.kind == "fem")
+      mpi_ = start_mpi(1);
     structure_object_ = coupling::make_structure(structure_, dx_);
     sys.set_structure_surface(structure_object_->surface());
     sys.initialise();

@@ -7,9 +7,6 @@
 /// deal.II's MPI (with p4est and Trilinos) is initialised here, only for this scene, unless the
 /// program has done it already, and finalised when run_static() returns.
 
-#include <deal.II/base/mpi.h>
-
-#include <mpi.h>
 #include <omp.h>
 
 #include <algorithm>
@@ -22,6 +19,7 @@
 #include <sstream>
 
 #include "apps/scene.h"
+#include "apps/scene_types/fe_setup.h"
 #include "common/files.h"
 #include "fem/cantilever.h"
 
@@ -138,17 +136,7 @@ public:
       meshes.push_back({beam_.n_x, beam_.n_y});
 
     // MPI for deal.II (p4est mesh, Trilinos solver): this scene's alone, unless already up.
-    int initialised = 0;
-    MPI_Initialized(&initialised);
-    std::unique_ptr<dealii::Utilities::MPI::MPI_InitFinalize> mpi;
-    if (!initialised) {
-      static char name[] = "caisson-sim";
-      static char* args[] = {name, nullptr};
-      int argc = 1;
-      char** argv = args;
-      mpi = std::make_unique<dealii::Utilities::MPI::MPI_InitFinalize>(
-          argc, argv, static_cast<unsigned int>(std::max(1, omp_get_max_threads())));
-    }
+    auto mpi = start_mpi(static_cast<unsigned int>(std::max(1, omp_get_max_threads())));
 
     struct Row {
       Mesh mesh;

@@ -18,9 +18,6 @@
 /// deal.II's MPI (for Trilinos) is initialised here when the scene is built, unless the program
 /// has done it already, and finalised when the scene is destroyed (after the plate).
 
-#include <deal.II/base/mpi.h>
-
-#include <mpi.h>
 #include <omp.h>
 
 #include <algorithm>
@@ -29,6 +26,7 @@
 #include <memory>
 
 #include "apps/scene.h"
+#include "apps/scene_types/fe_setup.h"
 #include "apps/scene_types/water_setup.h"
 #include "common/files.h"
 #include "coupling/coupled_step.h"
@@ -91,16 +89,7 @@ public:
 
   void build() override {
     // MPI for deal.II (Trilinos): this scene's alone, unless already up.
-    int initialised = 0;
-    MPI_Initialized(&initialised);
-    if (!initialised) {
-      static char name[] = "caisson-sim";
-      static char* args[] = {name, nullptr};
-      int argc = 1;
-      char** argv = args;
-      mpi_ = std::make_unique<dealii::Utilities::MPI::MPI_InitFinalize>(
-          argc, argv, static_cast<unsigned int>(std::max(1, omp_get_max_threads())));
-    }
+    mpi_ = start_mpi(static_cast<unsigned int>(std::max(1, omp_get_max_threads())));
 
     make_system(dx_);
     auto& sys = *system_;

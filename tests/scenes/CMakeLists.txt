@@ -192,9 +192,10 @@ caisson_scene_test(stability_caisson_stiff_soil caisson.prm
   CHECK --expect "final_blade_depth > 0.49" LABELS stability TIMEOUT 900)
 # Rigid against deformable (issue 5): the same reduced scene to 2 m with the rigid caisson and
 # with a very stiff FE caisson (E = 3e13 Pa), resistances averaged over the whole 2 m.  Measured:
-# EPWP under the blade 0.76% apart, total resistance 1.6%, blade resistance 1.3%, outer friction
-# 2.4% (a rigid run with the tip moved by 1e-6 m differs by 1e-6: the difference is systematic,
-# not chaotic; not yet explained, see docs/caisson.md).  Bounds: 1% on the EPWP, 3% on the total.
+# EPWP under the blade 0.72% apart, total resistance 1.25% (before the porosity bound of
+# Mixture/min_water_completeness: 0.76% and 1.6%).  A rigid run with the tip moved by 1e-6 m
+# differs by 1e-6: the difference is systematic, not chaotic; not yet explained (see
+# docs/caisson.md).  Bounds: 1% on the EPWP, 3% on the total.
 set(CAISSON_MODE_CASE ${CAISSON_SMALL} Caisson/final_depth=2 "Caisson/report_depths=2"
     Caisson/averaging_window=2 Output/plots=false)
 caisson_scene_test(caisson_mode_rigid caisson.prm SET ${CAISSON_MODE_CASE} Structure/kind=rigid
