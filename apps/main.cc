@@ -2,6 +2,12 @@
 ///
 ///   caisson-sim SCENE.prm [--set Section/Sub/Key=value]... [--output DIR]
 ///               [--print-parameters] [--benchmark [STEPS]] [--threads N]
+///               [--restart CHECKPOINT.h5 | RUN_DIR]
+///
+/// --restart continues a run from a checkpoint (Output/checkpoint_interval) bit-for-bit: the
+/// scene file and --set options must give the same parameters (a warning says when they do
+/// not); a run directory means its newest checkpoint; the output goes to the run directory the
+/// checkpoint is in unless --output says otherwise.
 ///
 /// Exit codes: 0 done, 1 internal error, 2 bad input (nothing was run), 3 the run went unstable
 /// (the message names the cause; the outputs up to the last good state are kept).
@@ -19,6 +25,7 @@
 #include "apps/run.h"
 #include "apps/scene.h"
 #include "common/error.h"
+#include "sph/io/checkpoint.h"
 
 namespace {
 
@@ -26,7 +33,8 @@ using namespace caisson;
 using namespace caisson::app;
 
 const char* usage = "usage: caisson-sim SCENE.prm [--set Section/Sub/Key=value]... [--output DIR]\n"
-                    "                   [--print-parameters] [--benchmark [STEPS]] [--threads N]\n";
+                    "                   [--print-parameters] [--benchmark [STEPS]] [--threads N]\n"
+                    "                   [--restart CHECKPOINT.h5 | RUN_DIR]\n";
 
 struct Arguments {
   std::string scene_file;
@@ -36,6 +44,7 @@ struct Arguments {
   bool benchmark = false;
   int benchmark_steps = 200;
   int threads = 0;
+  std::string restart;
 };
 
 Arguments parse_arguments(int argc, char** argv) {
@@ -69,6 +78,8 @@ Arguments parse_arguments(int argc, char** argv) {
         a.benchmark_steps = parse_integer("--benchmark", argv[++i], Range::closed(1, 1e9));
     } else if (arg == "--threads") {
       a.threads = parse_integer("--threads", need_value("a number"), Range::closed(1, 1024));
+    } else if (arg == "--restart") {
+      a.restart = need_value("a checkpoint file or a run directory");
     } else if (arg == "--help" || arg == "-h") {
       std::cout << usage << "scene types:";
       for (const auto& t : scene_types())
@@ -111,6 +122,26 @@ std::string find_scene_type(const Arguments& a, const std::vector<PrmEntry>& ent
     list += (list.empty() ? "" : ", ") + t;
   throw InputError("Parameter 'Scene/type' is missing in '" + a.scene_file + "'; one of: " + list +
                    ".");
+}
+
+/// --restart PATH: a checkpoint file, or a run directory (its newest checkpoint).
+std::string resolve_checkpoint(const std::string& path) {
+  namespace fs = std::filesystem;
+  if (!fs::is_directory(path))
+    return path; // read_checkpoint_header() says if it is missing
+  const fs::path dir = fs::path(path) / "checkpoints";
+  std::string newest;
+  if (fs::is_directory(dir))
+    for (const auto& e : fs::directory_iterator(dir)) {
+      const std::string name = e.path().filename().string();
+      if (name.rfind("step_", 0) == 0 && e.path().extension() == ".h5" &&
+          e.path().string() > newest)
+        newest = e.path().string();
+    }
+  if (newest.empty())
+    throw InputError("Restart: run directory '" + path +
+                     "' has no checkpoints/step_N.h5 (was Output/checkpoint_interval > 0?).");
+  return newest;
 }
 
 /// Declares Scene/type and the scene's own parameters.
@@ -167,6 +198,10 @@ int run(int argc, char** argv) {
     PrmReader reader(prm, base_dir.empty() ? "." : base_dir);
     visit_all(reader, *scene, type);
     scene->check();
+    if (scene->output().checkpoint_interval > 0 && !scene->restartable())
+      throw InputError("Parameter 'Output/checkpoint_interval' = " +
+                       format_real(scene->output().checkpoint_interval) + ": scene type '" + type +
+                       "' does not write checkpoints (allowed: 0; scenes that do: caisson).");
     std::ostringstream text;
     prm.print_parameters(text, dealii::ParameterHandler::PRM);
     parameters_text = text.str();
@@ -181,6 +216,23 @@ int run(int argc, char** argv) {
   options.output_dir = args.output_dir.empty()
                            ? (fs::path("out") / fs::path(args.scene_file).stem()).string()
                            : args.output_dir;
+  if (!args.restart.empty()) {
+    options.restart = resolve_checkpoint(args.restart);
+    const auto header = sph::io::read_checkpoint_header(options.restart);
+    if (header.scene_type != type)
+      throw InputError("Restart: checkpoint '" + options.restart + "' is of scene type '" +
+                       header.scene_type + "', the scene file's is '" + type + "'.");
+    if (!scene->restartable())
+      throw InputError("Scene type '" + type +
+                       "' does not support --restart (scenes that do: "
+                       "caisson).");
+    if (args.benchmark)
+      throw InputError("--restart and --benchmark exclude each other.");
+    if (args.output_dir.empty())
+      options.output_dir = fs::path(options.restart).parent_path().parent_path().string();
+    std::cout << "restart from " << options.restart << " (t = " << format_real(header.time)
+              << " s, step " << header.step << "), output in " << options.output_dir << "\n";
+  }
   options.parameters_text = parameters_text;
   options.benchmark = args.benchmark;
   options.benchmark_steps = args.benchmark_steps;

@@ -10,9 +10,12 @@
 #include <filesystem>
 #include <iostream>
 #include <map>
+#include <sstream>
+#include <stdexcept>
 
 #include "common/error.h"
 #include "common/files.h"
+#include "sph/io/checkpoint.h"
 #include "sph/io/particle_output.h"
 
 #ifndef CAISSON_SCRIPTS_DIR
@@ -72,6 +75,33 @@ struct StepStats {
     dt_max = std::max(dt_max, c.dt);
     dt_sum += c.dt;
     ++criteria[c.criterion];
+  }
+  /// Restart: the statistics under "run.dt_*".
+  void save(StateArchive& a) const {
+    a.put_count("run.dt_steps", steps);
+    a.put("run.dt_min", dt_min);
+    a.put("run.dt_max", dt_max);
+    a.put("run.dt_sum", dt_sum);
+    std::string names;
+    std::vector<double> counts;
+    for (const auto& [k, v] : criteria) {
+      names += k + "\n";
+      counts.push_back(static_cast<double>(v));
+    }
+    a.put_text("run.dt_criteria", names);
+    a.put("run.dt_criteria_counts", counts);
+  }
+  void load(const StateArchive& a) {
+    steps = a.count("run.dt_steps");
+    dt_min = a.real("run.dt_min");
+    dt_max = a.real("run.dt_max");
+    dt_sum = a.real("run.dt_sum");
+    criteria.clear();
+    std::istringstream names(a.text("run.dt_criteria"));
+    const auto& counts = a.array("run.dt_criteria_counts");
+    std::string name;
+    for (std::size_t k = 0; std::getline(names, name) && k < counts.size(); ++k)
+      criteria[name] = std::lround(counts[k]);
   }
   Json json() const {
     Json j = Json::object();
@@ -146,6 +176,26 @@ int run_benchmark(Scene& scene, const RunOptions& options) {
   return 0;
 }
 
+/// checkpoints/step_NNNNNNNN.h5 of a run directory.
+std::string checkpoint_path(const std::string& out, long step) {
+  char buf[40];
+  std::snprintf(buf, sizeof(buf), "step_%08ld.h5", step);
+  return (fs::path(out) / "checkpoints" / buf).string();
+}
+
+/// Deletes all but the newest `keep` checkpoints of `out` (by step number in the name).
+void prune_checkpoints(const std::string& out, int keep) {
+  std::vector<fs::path> files;
+  for (const auto& e : fs::directory_iterator(fs::path(out) / "checkpoints")) {
+    const std::string name = e.path().filename().string();
+    if (name.rfind("step_", 0) == 0 && e.path().extension() == ".h5")
+      files.push_back(e.path());
+  }
+  std::sort(files.begin(), files.end());
+  for (std::size_t k = 0; k + static_cast<std::size_t>(keep) < files.size(); ++k)
+    fs::remove(files[k]);
+}
+
 } // namespace
 
 int run_scene(Scene& scene, const RunOptions& options) {
@@ -177,11 +227,31 @@ int run_scene(Scene& scene, const RunOptions& options) {
   std::vector<std::string> columns = {"time", "step", "dt", "dt_criterion", "wall_seconds"};
   for (const auto& c : scene.columns())
     columns.push_back(c);
-  CsvWriter ts((fs::path(out) / "timeseries.csv").string(), columns);
-  std::unique_ptr<sph::io::ParticleOutput<2>> particles;
+  const std::string ts_path = (fs::path(out) / "timeseries.csv").string();
   const auto& op = scene.output();
-  if (op.particles && sys)
+  const bool restart = !options.restart.empty();
+  if ((restart || op.checkpoint_interval > 0) && !scene.restartable())
+    throw std::logic_error("run_scene: scene type '" + scene.type() +
+                           "' has no checkpoints (main() checks this before the build)");
+  // Restart: the particles, the clock, the scene's and the run loop's state of the checkpoint.
+  StateArchive restored;
+  if (restart) {
+    sph::io::read_checkpoint(options.restart, *sys, restored);
+    scene.load_state(restored);
+    if (restored.text("run.parameters") != options.parameters_text)
+      std::cerr << "warning: the parameters differ from those of the checkpoint '"
+                << options.restart
+                << "'; the run continues with the new ones (it is then not a bit-for-bit "
+                   "continuation).\n";
+  }
+  CsvWriter ts = restart ? CsvWriter::append_after(ts_path, columns, sys->time())
+                         : CsvWriter(ts_path, columns);
+  std::unique_ptr<sph::io::ParticleOutput<2>> particles;
+  if (op.particles && sys) {
     particles = std::make_unique<sph::io::ParticleOutput<2>>(out);
+    if (restart)
+      particles->truncate_after(sys->time());
+  }
 
   const double end = scene.end_time();
   const bool terminal = isatty(fileno(stdout));
@@ -189,9 +259,11 @@ int run_scene(Scene& scene, const RunOptions& options) {
   sph::TimeStepChoice last;
   last.criterion = "initial";
 
+  double wall_before = 0.0; // wall time of the runs before a restart
+  const auto wall_total = [&]() { return wall_before + since(t0); };
   const auto sample = [&](double time, long step) {
     std::vector<std::string> row = {format_real(time), std::to_string(step), format_real(last.dt),
-                                    last.criterion, format_real(since(t0))};
+                                    last.criterion, format_real(wall_total())};
     for (double v : scene.values())
       row.push_back(format_real(v));
     ts.row(row);
@@ -205,15 +277,50 @@ int run_scene(Scene& scene, const RunOptions& options) {
     sys->timers().other += since(to);
   };
 
-  double next_sample = 0.0, next_output = 0.0;
+  double next_sample = 0.0, next_output = 0.0, next_checkpoint = 0.0;
   const double t_eps = 1e-12 * end;
+  const auto write_checkpoint = [&]() {
+    const auto to = Clock::now();
+    StateArchive a;
+    a.put("run.next_sample", next_sample);
+    a.put("run.next_output", next_output);
+    a.put("run.next_checkpoint", next_checkpoint);
+    a.put("run.last_dt", last.dt);
+    a.put_text("run.last_criterion", last.criterion);
+    a.put("run.wall_seconds", wall_total());
+    a.put_text("run.parameters", options.parameters_text);
+    stats.save(a);
+    scene.save_state(a);
+    fs::create_directories(fs::path(out) / "checkpoints");
+    sph::io::write_checkpoint(checkpoint_path(out, sys->step_count()), *sys, a, scene.type());
+    prune_checkpoints(out, op.checkpoint_keep);
+    sys->timers().other += since(to);
+  };
   std::string failure;
+  double t_start = 0.0;
+  long steps_start = 0;
   auto last_progress = Clock::now();
   try {
-    sample(sys->time(), sys->step_count());
-    write_particles();
-    next_sample = op.timeseries_interval;
-    next_output = op.particle_interval > 0 ? op.particle_interval : end;
+    if (restart) {
+      next_sample = restored.real("run.next_sample");
+      next_output = restored.real("run.next_output");
+      next_checkpoint = restored.real("run.next_checkpoint");
+      last.dt = restored.real("run.last_dt");
+      last.criterion = restored.text("run.last_criterion");
+      wall_before = restored.real("run.wall_seconds");
+      stats.load(restored);
+      steps_start = stats.steps;
+      // A changed interval takes effect from the next checkpoint on.
+      if (op.checkpoint_interval > 0)
+        next_checkpoint = std::min(next_checkpoint, sys->time() + op.checkpoint_interval);
+    } else {
+      sample(sys->time(), sys->step_count());
+      write_particles();
+      next_sample = op.timeseries_interval;
+      next_output = op.particle_interval > 0 ? op.particle_interval : end;
+      next_checkpoint = op.checkpoint_interval > 0 ? op.checkpoint_interval : 1e300;
+    }
+    t_start = sys->time();
     while (sys->time() < end - t_eps) {
       last = scene.step();
       stats.add(last);
@@ -231,12 +338,17 @@ int run_scene(Scene& scene, const RunOptions& options) {
         while (next_output <= t + t_eps)
           next_output += op.particle_interval > 0 ? op.particle_interval : end;
       }
+      if (op.checkpoint_interval > 0 && (t >= next_checkpoint - t_eps || at_end)) {
+        while (next_checkpoint <= t + t_eps)
+          next_checkpoint += op.checkpoint_interval;
+        write_checkpoint();
+      }
       if (terminal && (since(last_progress) > 0.5 || at_end)) {
         last_progress = Clock::now();
         const double wall = since(t0);
-        const double frac = t / end;
-        std::printf("\r  %5.1f%%  t = %.4g s  %.0f steps/s  left %s   ", 100 * frac, t,
-                    static_cast<double>(stats.steps) / wall,
+        const double frac = (t - t_start) / (end - t_start);
+        std::printf("\r  %5.1f%%  t = %.4g s  %.0f steps/s  left %s   ", 100 * t / end, t,
+                    static_cast<double>(stats.steps - steps_start) / wall,
                     format_duration(frac > 0 ? wall * (1 - frac) / frac : -1).c_str());
         std::fflush(stdout);
       }
@@ -256,11 +368,16 @@ int run_scene(Scene& scene, const RunOptions& options) {
     summary["message"] = failure;
   summary["end_time"] = end;
   summary["simulated_time"] = sys->time();
-  summary["wall_seconds"] = wall;
+  summary["wall_seconds"] = wall_before + wall;
+  if (restart) {
+    summary["restarted_from"] = options.restart;
+    summary["wall_seconds_since_restart"] = wall;
+  }
   summary["steps"] = sys->step_count();
   summary["particles"] = particle_counts(sys, moving);
   summary["particle_steps_per_second"] =
-      wall > 0 ? static_cast<double>(moving) * static_cast<double>(stats.steps) / wall : 0.0;
+      wall > 0 ? static_cast<double>(moving) * static_cast<double>(stats.steps - steps_start) / wall
+               : 0.0;
   summary["time_step"] = stats.json();
   {
     const auto& t = sys->timers();

@@ -15,9 +15,11 @@ struct RunOptions {
   std::string parameters_text; ///< effective parameters, written to parameters.prm
   bool benchmark = false;      ///< time steps only, no output
   int benchmark_steps = 200;   ///< timed steps of a benchmark (after 10 warm-up steps)
+  std::string restart;         ///< checkpoint to continue from (empty: a fresh run)
 };
 
-/// Runs the scene (built already) to its end time.  Returns the process exit code: 0 done,
+/// Runs the scene (built already) to its end time, or, with options.restart, continues it from
+/// that checkpoint (the rows and particle outputs after the checkpoint's time are dropped).  Returns the process exit code: 0 done,
 /// 3 stopped as unstable (the message is in summary.json and on stderr).
 int run_scene(Scene& scene, const RunOptions& options);
 

@@ -12,6 +12,11 @@ void OutputParameters::declare(ParameterVisitor& v) {
          "Time between rows of timeseries.csv; 0 = every step");
   v.flag("particles", particles, "Write the particle fields");
   v.flag("plots", plots, "Make the PNG plots at the end (needs python3-matplotlib)");
+  v.real("checkpoint_interval", checkpoint_interval, "s", Range::non_negative(),
+         "Simulated time between checkpoints (checkpoints/step_N.h5, also one at the end); 0 = "
+         "none.  Only scenes that support --restart write them");
+  v.integer("checkpoint_keep", checkpoint_keep, Range::closed(1, 1000),
+            "Number of the newest checkpoints kept (older ones are deleted)");
 }
 
 sph::TimeStepChoice Scene::step() {

@@ -10,6 +10,7 @@
 
 #include "common/json.h"
 #include "common/parameters.h"
+#include "common/state.h"
 #include "sph/solver/system.h"
 
 namespace caisson::app {
@@ -20,6 +21,8 @@ struct OutputParameters {
   double timeseries_interval = 0.01; ///< time between time-series rows [s]; 0 = every step
   bool particles = true;             ///< write particle fields (HDF5 + XDMF)
   bool plots = true;                 ///< make the PNG plots at the end
+  double checkpoint_interval = 0.0;  ///< time between checkpoints [s]; 0 = none
+  int checkpoint_keep = 2;           ///< newest checkpoints kept
 
   void declare(ParameterVisitor& v);
 };
@@ -57,6 +60,13 @@ public:
   virtual void finish(const std::string& out_dir, Json& summary) = 0;
   /// The plot script in apps/scripts (empty = none); it is called as `python3 script OUT_DIR`.
   virtual std::string plot_script() const { return ""; }
+
+  /// Restart (sph/io/checkpoint.h): whether the scene can write checkpoints and continue from
+  /// one bit-for-bit, and what it keeps beyond the particles (accumulators, counters, the
+  /// structure's state).  load_state() is called after build().
+  virtual bool restartable() const { return false; }
+  virtual void save_state(StateArchive& /*archive*/) const {}
+  virtual void load_state(const StateArchive& /*archive*/) {}
 
   /// Scenes without a time loop (FE only) return false and do their work in run_static().
   virtual bool has_time_loop() const { return true; }

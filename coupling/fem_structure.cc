@@ -189,7 +189,6 @@ std::vector<std::pair<std::string, double>> FemStructure::figures() const {
   f.emplace_back("max_displacement", u_max);
   f.emplace_back("max_von_mises", d.elastic->max_von_mises_stress());
   f.emplace_back("fe_solves", static_cast<double>(d.n_solves));
-  f.emplace_back("last_solve_seconds", d.elastic->last_solve_seconds());
   return f;
 }
 
@@ -210,6 +209,54 @@ void FemStructure::write_output(const std::string& dir, const long step, const d
     d.sections_csv.row({format_real(time), std::to_string(step), format_real(s.height),
                         format_real(s.x_min), format_real(s.x_max), format_real(s.normal_force),
                         format_real(s.shear_force), format_real(s.bending_moment)});
+}
+
+} // namespace caisson::coupling
+
+namespace caisson::coupling {
+
+void FemStructure::save_state(StateArchive& archive, const std::string& prefix) const {
+  const Impl& d = *impl_;
+  archive.put_text(prefix + "kind", kind());
+  d.frame.save_state(archive, prefix);
+  save_resultant(archive, prefix, resultant_);
+  archive.put(prefix + "u", d.u);
+  archive.put(prefix + "rate", d.rate);
+  archive.put(prefix + "last_solve_time", d.last_solve_time);
+  archive.put_count(prefix + "n_calls", d.n_calls);
+  archive.put_count(prefix + "n_solves", d.n_solves);
+  archive.put(prefix + "load_sum", d.load.sum());
+  archive.put_count(prefix + "load_count", d.load.count());
+  archive.put(prefix + "tractions", d.tractions);
+  archive.put(prefix + "solution", d.elastic->solution_values());
+  archive.put_count(prefix + "n_outputs", d.n_outputs);
+}
+
+void FemStructure::load_state(const StateArchive& archive, const std::string& prefix) {
+  Impl& d = *impl_;
+  check_kind(archive, prefix);
+  const auto sized = [&](const std::string& name, std::size_t n) -> const std::vector<double>& {
+    const auto& v = archive.array(prefix + name);
+    if (v.size() != n)
+      throw InputError("Restart: checkpoint entry '" + prefix + name + "' has " +
+                       std::to_string(v.size()) + " values, this FE caisson " + std::to_string(n) +
+                       " (another mesh or Structure/FE parameters?).");
+    return v;
+  };
+  d.frame.load_state(archive, prefix);
+  resultant_ = load_resultant(archive, prefix);
+  d.u = sized("u", d.u.size());
+  d.rate = sized("rate", d.rate.size());
+  d.last_solve_time = archive.real(prefix + "last_solve_time");
+  d.n_calls = archive.count(prefix + "n_calls");
+  d.n_solves = archive.count(prefix + "n_solves");
+  d.load.restore(sized("load_sum", d.load.sum().size()),
+                 static_cast<int>(archive.count(prefix + "load_count")));
+  d.tractions = sized("tractions", d.tractions.size());
+  d.elastic->set_interface_tractions(d.tractions);
+  d.elastic->set_solution_values(archive.array(prefix + "solution"));
+  d.n_outputs = archive.count(prefix + "n_outputs");
+  d.displacement_mapping->update(d.u, d.rate, d.frame.motion(), surface_);
 }
 
 } // namespace caisson::coupling

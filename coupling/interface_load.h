@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cstddef>
+#include <utility>
 #include <vector>
 
 namespace caisson::coupling {
@@ -33,6 +34,14 @@ public:
       mean[i] = sum_[i] * scale;
     std::fill(sum_.begin(), sum_.end(), 0.0);
     count_ = 0;
+  }
+
+  /// Restart: the sums and the number of steps summed, and their inverse.
+  const std::vector<double>& sum() const { return sum_; }
+  int count() const { return count_; }
+  void restore(std::vector<double> sum, int count) {
+    sum_ = std::move(sum);
+    count_ = count;
   }
 
 private:

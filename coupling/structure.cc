@@ -314,7 +314,43 @@ void FrameMotion::advance(const double t, const double dt, const double contact_
   update_motion();
 }
 
+void FrameMotion::save_state(StateArchive& archive, const std::string& prefix) const {
+  archive.put(prefix + "frame_time", time_);
+  archive.put(prefix + "frame_displacement", displacement_);
+  archive.put(prefix + "frame_velocity", velocity_);
+}
+
+void FrameMotion::load_state(const StateArchive& archive, const std::string& prefix) {
+  time_ = archive.real(prefix + "frame_time");
+  displacement_ = archive.real(prefix + "frame_displacement");
+  velocity_ = archive.real(prefix + "frame_velocity");
+  update_motion();
+}
+
 // ---- Structure --------------------------------------------------------------------------------
+
+void Structure::save_resultant(StateArchive& archive, const std::string& prefix,
+                               const Resultant& r) {
+  archive.put(prefix + "resultant", std::vector<double>{r.force[0], r.force[1], r.moment});
+}
+
+Resultant Structure::load_resultant(const StateArchive& archive, const std::string& prefix) {
+  const auto& v = archive.array(prefix + "resultant");
+  if (v.size() != 3)
+    throw InputError("Restart: checkpoint entry '" + prefix + "resultant' has " +
+                     std::to_string(v.size()) + " values, expected 3.");
+  Resultant r;
+  r.force = {v[0], v[1]};
+  r.moment = v[2];
+  return r;
+}
+
+void Structure::check_kind(const StateArchive& archive, const std::string& prefix) const {
+  const std::string& saved = archive.text(prefix + "kind");
+  if (saved != kind())
+    throw InputError("Restart: the checkpoint holds a '" + saved +
+                     "' structure and this run has Structure/kind = '" + kind() + "'.");
+}
 
 std::array<double, 2> Structure::reference_point() const {
   const RigidMotion& m = motion();
@@ -384,6 +420,19 @@ void RigidStructure::set_contact_forces(const std::vector<double>& points,
 
 void RigidStructure::advance(const double t, const double dt) {
   frame_.advance(t, dt, resultant_.force[1]);
+  mapping_.update({}, {}, frame_.motion(), surface_);
+}
+
+void RigidStructure::save_state(StateArchive& archive, const std::string& prefix) const {
+  archive.put_text(prefix + "kind", kind());
+  frame_.save_state(archive, prefix);
+  save_resultant(archive, prefix, resultant_);
+}
+
+void RigidStructure::load_state(const StateArchive& archive, const std::string& prefix) {
+  check_kind(archive, prefix);
+  frame_.load_state(archive, prefix);
+  resultant_ = load_resultant(archive, prefix);
   mapping_.update({}, {}, frame_.motion(), surface_);
 }
 

@@ -41,6 +41,7 @@
 #include "common/files.h"
 #include "common/interface_data.h"
 #include "common/parameters.h"
+#include "common/state.h"
 #include "coupling/displacement_mapping.h"
 #include "coupling/force_mapping.h"
 #include "fem/parameters.h"
@@ -213,6 +214,10 @@ public:
   /// The velocity schedule (prescribed mode).
   const VelocitySchedule& schedule() const { return schedule_; }
 
+  /// Restart: time, displacement and velocity of the frame under `prefix`.
+  void save_state(StateArchive& archive, const std::string& prefix) const;
+  void load_state(const StateArchive& archive, const std::string& prefix);
+
 private:
   FrameMotionParameters parameters_;
   fem::CaissonWallGeometry geometry_;
@@ -262,11 +267,17 @@ public:
   /// the structure frame) and `structure_sections.csv` (section resultants N, V, M at cuts
   /// y = section_spacing, 2 section_spacing, ... of the structure frame, one row per cut).
   virtual void write_output(const std::string& dir, long step, double time);
+  /// Restart: everything the structure needs to continue bit-for-bit (frame motion; FE:
+  /// displacements, rates, load sums, solution), stored under `prefix` ("structure.").
+  virtual void save_state(StateArchive& archive, const std::string& prefix) const = 0;
+  /// Restores save_state() and the contact surface that follows from it.
+  virtual void load_state(const StateArchive& archive, const std::string& prefix) = 0;
   /// Scalar figures for the time series and the summary, names stable per kind:
   /// tip_position_x, tip_position_y [m], frame_velocity_y [m/s], contact_force_x,
   /// contact_force_y [N/m], contact_moment [N m/m], applied_force_y [N/m]; FE adds
   /// tip_displacement_x, tip_displacement_y, max_displacement [m], max_von_mises [Pa],
-  /// fe_solves [-], last_solve_seconds [s].
+  /// fe_solves [-] (the FE solve time is elastic_structure().last_solve_seconds(); it is not a
+  /// figure because figures must be reproducible).
   virtual std::vector<std::pair<std::string, double>> figures() const;
 
   /// The frame's reference point in the world: motion().centre + motion().translation, the
@@ -274,6 +285,11 @@ public:
   std::array<double, 2> reference_point() const;
 
 protected:
+  /// Restart helpers: the contact resultant under `prefix`.
+  static void save_resultant(StateArchive& archive, const std::string& prefix, const Resultant& r);
+  static Resultant load_resultant(const StateArchive& archive, const std::string& prefix);
+  /// Throws InputError unless the checkpoint's structure kind is this one.
+  void check_kind(const StateArchive& archive, const std::string& prefix) const;
   /// Checks the sizes and values of a set_contact_forces() call (see there).
   static void check_contact_forces(const std::vector<double>& points,
                                    const std::vector<double>& forces);
@@ -307,6 +323,8 @@ public:
   const RigidMotion& motion() const override { return frame_.motion(); }
   /// The resultant of the last contact forces.
   Resultant contact_resultant() const override { return resultant_; }
+  void save_state(StateArchive& archive, const std::string& prefix) const override;
+  void load_state(const StateArchive& archive, const std::string& prefix) override;
 
   /// The frame and its state.
   const FrameMotion& frame() const override { return frame_; }
@@ -374,6 +392,8 @@ public:
   const RigidMotion& motion() const override;
   /// The resultant of the last contact forces.
   Resultant contact_resultant() const override { return resultant_; }
+  void save_state(StateArchive& archive, const std::string& prefix) const override;
+  void load_state(const StateArchive& archive, const std::string& prefix) override;
   /// structure.csv, plus VTU + PVD (every output_every-th call) and the section resultants.
   void write_output(const std::string& dir, long step, double time) override;
   /// The rigid figures plus the FE ones (see Structure::figures()).

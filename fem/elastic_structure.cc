@@ -671,6 +671,29 @@ void ElasticStructure<dim>::solve() {
 }
 
 template <int dim>
+std::vector<double> ElasticStructure<dim>::solution_values() const {
+  std::vector<double> values;
+  values.reserve(locally_owned_dofs_.n_elements());
+  for (const auto i : locally_owned_dofs_)
+    values.push_back(solution_(i));
+  return values;
+}
+
+template <int dim>
+void ElasticStructure<dim>::set_solution_values(const std::vector<double>& values) {
+  AssertThrow(values.size() == locally_owned_dofs_.n_elements(),
+              ExcMessage("set_solution_values: " + std::to_string(values.size()) + " values for " +
+                         std::to_string(locally_owned_dofs_.n_elements()) +
+                         " locally owned DoFs (a checkpoint of another mesh or FE degree?)"));
+  TrilinosWrappers::MPI::Vector x(locally_owned_dofs_, mpi_communicator_);
+  std::size_t k = 0;
+  for (const auto i : locally_owned_dofs_)
+    x(i) = values[k++];
+  x.compress(VectorOperation::insert);
+  solution_ = x;
+}
+
+template <int dim>
 std::vector<double> ElasticStructure<dim>::sum_over_processes(std::vector<double> local) const {
   std::vector<double> sums(local.size());
   Utilities::MPI::sum(local, mpi_communicator_, sums);

@@ -198,6 +198,10 @@ public:
 
   /// The solution with ghost entries (locally relevant DoFs) [m].
   const dealii::TrilinosWrappers::MPI::Vector& solution() const { return solution_; }
+  /// Restart: the locally owned solution values in DoF order (a serial run: all of them), and
+  /// the inverse (which also restores the initial guess of the next iterative solve).
+  std::vector<double> solution_values() const;
+  void set_solution_values(const std::vector<double>& values);
   /// The DoF handler.
   const dealii::DoFHandler<dim>& dof_handler() const { return dof_handler_; }
   /// The (refined) triangulation.

@@ -42,6 +42,7 @@
 #include "apps/scene_types/water_setup.h"
 #include "common/error.h"
 #include "common/files.h"
+#include "common/state.h"
 #include "coupling/coupled_step.h"
 #include "coupling/structure.h"
 #include "sph/core/lattice.h"
@@ -57,6 +58,24 @@ struct ForceAverages {
   double soil_horizontal_outer = 0;
   double epwp_blade = 0, epwp_time = 0; ///< EPWP sums over the steps with water in the box
   void clear() { *this = ForceAverages(); }
+  /// Restart: the sums in a fixed order, and their inverse.
+  std::vector<double> values() const {
+    return {time,           outer_friction,        inner_friction, blade,
+            water_vertical, soil_horizontal_outer, epwp_blade,     epwp_time};
+  }
+  void set_values(const std::vector<double>& v) {
+    if (v.size() != 8)
+      throw InputError("Restart: the caisson's force averages have " + std::to_string(v.size()) +
+                       " values in the checkpoint, expected 8.");
+    time = v[0];
+    outer_friction = v[1];
+    inner_friction = v[2];
+    blade = v[3];
+    water_vertical = v[4];
+    soil_horizontal_outer = v[5];
+    epwp_blade = v[6];
+    epwp_time = v[7];
+  }
 };
 
 class CaissonScene : public ParticleScene {
@@ -68,6 +87,7 @@ public:
     time_.end_time = 36.0; // replaced by the time the schedule needs to reach final_depth
     output_.particle_interval = 3.0;
     output_.timeseries_interval = 0.1;
+    output_.checkpoint_interval = 6.0; // every 6 m of sinking at 1 m/s (--restart)
   }
 
   std::string type() const override { return "caisson"; }
@@ -336,6 +356,106 @@ public:
   }
 
   std::string plot_script() const override { return "plot_caisson.py"; }
+
+  bool restartable() const override { return true; }
+
+  void save_state(StateArchive& a) const override {
+    a.put_count("scene.next_report", static_cast<long>(next_report_));
+    a.put_count("scene.initial_soil", static_cast<long>(initial_soil_));
+    a.put_count("scene.out_water", static_cast<long>(out_water_));
+    a.put_count("scene.out_soil", static_cast<long>(out_soil_));
+    a.put_count("scene.excavations", excavations_);
+    a.put("scene.out_water_mass", out_water_mass_);
+    a.put("scene.out_soil_mass", out_soil_mass_);
+    a.put("scene.next_excavation", next_excavation_);
+    a.put("scene.removed_mass", removed_mass_);
+    a.put("scene.momentum_error", momentum_error_);
+    a.put("scene.last_total", last_total_);
+    a.put("scene.row", row_.values());
+    a.put("scene.window_sum", window_sum_.values());
+    a.put("scene.bins", bins_);
+    std::vector<double> rows;
+    for (const auto& r : resistance_rows_)
+      rows.insert(rows.end(), r.begin(), r.end());
+    a.put("scene.resistance_rows", rows);
+    a.put_count("scene.reports", static_cast<long>(reports_.size()));
+    for (std::size_t k = 0; k < reports_.size(); ++k) {
+      const Report& r = reports_[k];
+      const std::string p = "scene.report" + std::to_string(k) + ".";
+      a.put(p + "scalars", {r.depth, r.actual_depth, r.epwp_blade, r.epwp_max, r.peak_pressure,
+                            r.peak_depth, r.total, r.outer, r.inner, r.blade});
+      a.put(p + "bin_depth", r.bin_depth);
+      a.put(p + "pressure", r.pressure);
+      a.put(p + "k0_reference", r.k0_reference);
+      a.put(p + "x", r.x);
+      a.put(p + "y", r.y);
+      a.put(p + "pwp", r.pwp);
+      a.put(p + "epwp", r.epwp);
+      std::string names;
+      std::vector<double> values;
+      for (const auto& [name, value] : r.structure_figures) {
+        names += name + "\n";
+        values.push_back(value);
+      }
+      a.put_text(p + "figure_names", names);
+      a.put(p + "figure_values", values);
+    }
+    structure_object_->save_state(a, "structure.");
+  }
+
+  void load_state(const StateArchive& a) override {
+    next_report_ = a.size_count("scene.next_report");
+    initial_soil_ = a.size_count("scene.initial_soil");
+    out_water_ = a.size_count("scene.out_water");
+    out_soil_ = a.size_count("scene.out_soil");
+    excavations_ = a.count("scene.excavations");
+    out_water_mass_ = a.real("scene.out_water_mass");
+    out_soil_mass_ = a.real("scene.out_soil_mass");
+    next_excavation_ = a.real("scene.next_excavation");
+    removed_mass_ = a.real("scene.removed_mass");
+    momentum_error_ = a.real("scene.momentum_error");
+    last_total_ = a.real("scene.last_total");
+    row_.set_values(a.array("scene.row"));
+    window_sum_.set_values(a.array("scene.window_sum"));
+    bins_ = a.array("scene.bins");
+    const auto& rows = a.array("scene.resistance_rows");
+    resistance_rows_.clear();
+    for (std::size_t k = 0; k + 5 <= rows.size(); k += 5)
+      resistance_rows_.push_back({rows[k], rows[k + 1], rows[k + 2], rows[k + 3], rows[k + 4]});
+    reports_.clear();
+    for (std::size_t k = 0; k < a.size_count("scene.reports"); ++k) {
+      Report r;
+      const std::string p = "scene.report" + std::to_string(k) + ".";
+      const auto& v = a.array(p + "scalars");
+      if (v.size() != 10)
+        throw InputError("Restart: checkpoint entry '" + p + "scalars' has " +
+                         std::to_string(v.size()) + " values, expected 10.");
+      r.depth = v[0];
+      r.actual_depth = v[1];
+      r.epwp_blade = v[2];
+      r.epwp_max = v[3];
+      r.peak_pressure = v[4];
+      r.peak_depth = v[5];
+      r.total = v[6];
+      r.outer = v[7];
+      r.inner = v[8];
+      r.blade = v[9];
+      r.bin_depth = a.array(p + "bin_depth");
+      r.pressure = a.array(p + "pressure");
+      r.k0_reference = a.array(p + "k0_reference");
+      r.x = a.array(p + "x");
+      r.y = a.array(p + "y");
+      r.pwp = a.array(p + "pwp");
+      r.epwp = a.array(p + "epwp");
+      std::istringstream names(a.text(p + "figure_names"));
+      const auto& values = a.array(p + "figure_values");
+      std::string name;
+      for (std::size_t j = 0; std::getline(names, name) && j < values.size(); ++j)
+        r.structure_figures.emplace_back(name, values[j]);
+      reports_.push_back(std::move(r));
+    }
+    structure_object_->load_state(a, "structure.");
+  }
 
 private:
   struct Report {

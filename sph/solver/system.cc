@@ -374,10 +374,12 @@ void ParticleSystem<dim>::refresh_output_fields() {
 }
 
 template <int dim>
-void ParticleSystem<dim>::set_clock(double time, long step, double dt_prev) {
+void ParticleSystem<dim>::set_clock(double time, long step, double dt_prev,
+                                    const std::string& criterion) {
   time_ = time;
   step_ = step;
   dt_prev_ = dt_prev;
+  dt_criterion_ = criterion;
 }
 
 template class ParticleSystem<2>;

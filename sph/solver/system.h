@@ -121,9 +121,11 @@ public:
   std::string describe(const std::string& phase, int particle) const;
   std::string describe(const TimeStepLimit& l) const { return describe(l.phase, l.particle); }
 
-  /// Sets the clock (restart).
-  void set_clock(double time, long step, double dt_prev);
+  /// Sets the clock (restart): time, step count, the last step and the criterion that set it.
+  void set_clock(double time, long step, double dt_prev, const std::string& criterion = "");
   double previous_dt() const { return dt_prev_; }
+  /// The time-step criterion of the last integrate() (empty before the first).
+  const std::string& dt_criterion() const { return dt_criterion_; }
 
 private:
   double dx_;

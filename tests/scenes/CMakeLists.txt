@@ -82,6 +82,11 @@ caisson_input_test(input:fixed_dt 2
   ${HS} --set Time/fixed_dt=0.01 --output ${CAISSON_TEST_OUT}/bad)
 caisson_input_test(input:scene_type 2 "Parameter 'Scene/type' = 'nope' is not one of:"
   ${HS} --set Scene/type=nope --output ${CAISSON_TEST_OUT}/bad)
+caisson_input_test(input:checkpoint_unsupported 2
+  "Parameter 'Output/checkpoint_interval' = 1: scene type 'hydrostatic' does not write checkpoints"
+  ${HS} --set Output/checkpoint_interval=1 --output ${CAISSON_TEST_OUT}/bad)
+caisson_input_test(input:restart_missing 2 "Restart: checkpoint 'no_such_checkpoint.h5' not found."
+  ${CAISSON_SCENES}/caisson.prm --restart no_such_checkpoint.h5 --output ${CAISSON_TEST_OUT}/bad)
 
 # ---- stability: a run that goes unstable stops with a message naming the cause -------------
 # c_f = 0.3 m/s is far below the flow speed: the water is crushed against the back wall.
@@ -170,8 +175,10 @@ set(CAISSON_SMALL Caisson/soil_width=72 Caisson/soil_depth=48 Structure/Geometry
 # Sinking with excavation to 6.5 m (excavation from 4.8 m): the run completes, soil is removed, the water replenishment
 # conserves momentum (eq 27) to round-off, the blade resistance is positive, EPWP under the
 # blade is positive (compression under the advancing blade).
+set(CAISSON_SMALL_RUN ${CAISSON_SMALL} Caisson/final_depth=6.5 "Caisson/report_depths=4,6.5"
+    Output/checkpoint_interval=3)
 caisson_scene_test(caisson_small caisson.prm
-  SET ${CAISSON_SMALL} Caisson/final_depth=6.5 "Caisson/report_depths=4,6.5"
+  SET ${CAISSON_SMALL_RUN}
   CHECK --expect "removed_soil_particles > 10" --expect "excavation_momentum_error < 1e-6"
         --expect "reports.d6.5m.blade_resistance > 0" --expect "reports.d4m.epwp_blade > 0"
         --columns depth,total_resistance,epwp_blade,soil_particles
@@ -200,8 +207,9 @@ set(CAISSON_MODE_CASE ${CAISSON_SMALL} Caisson/final_depth=2 "Caisson/report_dep
     Caisson/averaging_window=2 Output/plots=false)
 caisson_scene_test(caisson_mode_rigid caisson.prm SET ${CAISSON_MODE_CASE} Structure/kind=rigid
   CHECK --expect "final_blade_depth > 1.99" TIMEOUT 900)
-caisson_scene_test(caisson_mode_fem_stiff caisson.prm
-  SET ${CAISSON_MODE_CASE} Structure/kind=fem Structure/youngs_modulus=3e13
+set(CAISSON_FEM_STIFF ${CAISSON_MODE_CASE} Structure/kind=fem Structure/youngs_modulus=3e13
+    Output/checkpoint_interval=1.2)
+caisson_scene_test(caisson_mode_fem_stiff caisson.prm SET ${CAISSON_FEM_STIFF}
   CHECK --expect "final_blade_depth > 1.99" TIMEOUT 900)
 add_test(NAME caisson_rigid_vs_fem:compare
          COMMAND ${CAISSON_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/compare_runs.py
@@ -222,3 +230,27 @@ caisson_input_test(stability:caisson_soft_fem 3 "Unstable"
   ${CAISSON_SCENES}/caisson.prm ${CAISSON_SMALL_ARGS} --set Structure/kind=fem
   --set Structure/youngs_modulus=3e7 --output ${CAISSON_TEST_OUT}/soft_fem)
 set_tests_properties(stability:caisson_soft_fem PROPERTIES LABELS stability TIMEOUT 600)
+
+# ---- restart (issue 6): a run continued from a checkpoint is bit-for-bit the uninterrupted one -
+# caisson_restart_test(NAME BASE_TEST SETS...): continues BASE_TEST's run from its checkpoint
+# before the end and compares everything with check_restart.py (exact equality: checkpoint
+# datasets, time series, CSV results, summary).
+set(CAISSON_CHECK_RESTART ${CMAKE_CURRENT_SOURCE_DIR}/check_restart.py)
+function(caisson_restart_test name base)
+  set(sets)
+  foreach(s ${ARGN})
+    list(APPEND sets --set ${s})
+  endforeach()
+  add_test(NAME ${name}
+           COMMAND ${CAISSON_PYTHON} ${CAISSON_CHECK_RESTART} ${CAISSON_TEST_OUT}/${base}
+                   ${CAISSON_TEST_OUT}/${name} -- $<TARGET_FILE:caisson-sim>
+                   ${CAISSON_SCENES}/caisson.prm ${sets})
+  set_tests_properties(${name} PROPERTIES FIXTURES_REQUIRED ${base} LABELS validation
+                                          TIMEOUT 600
+                                          ENVIRONMENT "${CAISSON_TEST_ENVIRONMENT}")
+endfunction()
+# Rigid caisson, from the checkpoint at 6 m: soil has been removed at 4.8 and 5.4 m and is
+# removed again in the first step after the restart.
+caisson_restart_test(restart:caisson_rigid caisson_small ${CAISSON_SMALL_RUN})
+# FE caisson (displacements, load sums and the FE solution in the checkpoint), from 1.2 m.
+caisson_restart_test(restart:caisson_fem caisson_mode_fem_stiff ${CAISSON_FEM_STIFF})

@@ -1,0 +1,42 @@
+#pragma once
+/// @file
+/// Checkpoints: everything a run needs to continue bit-for-bit, in one HDF5 file.
+///
+/// Layout (docs/output.md): attributes `format`, `time`, `step`, `previous_dt`,
+/// `dt_criterion`, `scene_type`; one group per phase (`water`, `soil`, `walls`) holding *every*
+/// per-particle array of the phase (state and the last step's derived fields alike, so that
+/// nothing read before it is recomputed can differ) in the phase's current order, flattened to
+/// doubles or integers; group `state` holds the StateArchive (the run loop's counters, the
+/// scene's accumulators, the structure's state) as one dataset per entry, texts as character
+/// datasets.  A file is written to a temporary name and renamed, so a stop while writing leaves
+/// the previous checkpoint intact.
+
+#include <string>
+
+#include "common/state.h"
+#include "sph/solver/system.h"
+
+namespace caisson::sph::io {
+
+/// Writes the particle system and `state` to `path` (atomically).
+template <int dim>
+void write_checkpoint(const std::string& path, ParticleSystem<dim>& system,
+                      const StateArchive& state, const std::string& scene_type);
+
+/// What read_checkpoint_header() finds without touching a particle system.
+struct CheckpointHeader {
+  double time = 0.0;
+  long step = 0;
+  std::string scene_type;
+};
+
+/// Opens `path` and reads its header (InputError if it is missing or not a checkpoint).
+CheckpointHeader read_checkpoint_header(const std::string& path);
+
+/// Replaces the particle arrays and the clock of `system` (already built by the same scene) by
+/// the checkpoint's, and fills `state`.  A phase in the file that the system lacks, or the
+/// reverse, is an InputError.
+template <int dim>
+void read_checkpoint(const std::string& path, ParticleSystem<dim>& system, StateArchive& state);
+
+} // namespace caisson::sph::io
