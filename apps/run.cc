@@ -389,8 +389,17 @@ int run_scene(Scene& scene, const RunOptions& options) {
     summary["timers_seconds"] = tj;
   }
   summary["errors"] = Json::object();
-  if (failure.empty())
+  if (failure.empty()) {
     scene.finish(out, summary);
+  } else {
+    // The results up to the last good state (e.g. the caisson's reports at the depths already
+    // passed); a scene whose figures need the whole run may fail here, which is not an error.
+    try {
+      scene.finish(out, summary);
+    } catch (const std::exception& e) {
+      summary["finish_message"] = std::string("no final figures: ") + e.what();
+    }
+  }
   write_file_atomically((fs::path(out) / "summary.json").string(), summary.dump() + "\n");
   if (!failure.empty()) {
     std::cerr << "error: " << failure << "\n"

@@ -82,6 +82,10 @@ FemStructure::FemStructure(const FemStructureParameters& parameters,
   d.elastic->assemble_system();
   d.elastic->solve(); // the self-weight state: the start of the coupled run
   d.n_solves = 1;
+  if (parameters.dynamics == "newmark") {
+    const double gamma = parameters.newmark_gamma;
+    d.elastic->start_dynamics(0.25 * (gamma + 0.5) * (gamma + 0.5), gamma);
+  }
   d.u = d.elastic->interface_displacements();
   d.rate.assign(d.u.size(), 0.0);
   d.last_solve_time = d.frame.time();
@@ -169,10 +173,17 @@ void FemStructure::advance(const double t, const double dt) {
   if (solve_now) {
     d.load.take_mean(d.tractions);
     d.elastic->set_interface_tractions(d.tractions);
-    d.elastic->solve();
+    const double interval = d.frame.time() - d.last_solve_time;
+    if (d.elastic->dynamic()) {
+      d.elastic->solve_dynamic(interval);
+      d.u = d.elastic->interface_displacements();
+      d.rate = d.elastic->interface_velocities();
+    } else {
+      d.elastic->solve();
+      relax_displacement(d.u, d.rate, d.elastic->interface_displacements(), interval,
+                         d.parameters.relaxation_time);
+    }
     ++d.n_solves;
-    relax_displacement(d.u, d.rate, d.elastic->interface_displacements(),
-                       d.frame.time() - d.last_solve_time, d.parameters.relaxation_time);
     d.last_solve_time = d.frame.time();
   }
   d.displacement_mapping->update(d.u, d.rate, d.frame.motion(), surface_);
@@ -189,6 +200,7 @@ std::vector<std::pair<std::string, double>> FemStructure::figures() const {
   f.emplace_back("max_displacement", u_max);
   f.emplace_back("max_von_mises", d.elastic->max_von_mises_stress());
   f.emplace_back("fe_solves", static_cast<double>(d.n_solves));
+  f.emplace_back("kinetic_energy", d.elastic->kinetic_energy());
   return f;
 }
 
@@ -229,6 +241,7 @@ void FemStructure::save_state(StateArchive& archive, const std::string& prefix) 
   archive.put_count(prefix + "load_count", d.load.count());
   archive.put(prefix + "tractions", d.tractions);
   archive.put(prefix + "solution", d.elastic->solution_values());
+  archive.put(prefix + "dynamic_state", d.elastic->dynamic_state_values());
   archive.put_count(prefix + "n_outputs", d.n_outputs);
 }
 
@@ -255,6 +268,7 @@ void FemStructure::load_state(const StateArchive& archive, const std::string& pr
   d.tractions = sized("tractions", d.tractions.size());
   d.elastic->set_interface_tractions(d.tractions);
   d.elastic->set_solution_values(archive.array(prefix + "solution"));
+  d.elastic->set_dynamic_state_values(archive.array(prefix + "dynamic_state"));
   d.n_outputs = archive.count(prefix + "n_outputs");
   d.displacement_mapping->update(d.u, d.rate, d.frame.motion(), surface_);
 }

@@ -137,6 +137,12 @@ void FemStructureParameters::declare(ParameterVisitor& v) {
   v.flag("average_loads", average_loads,
          "with solve_every > 1: the FE load is the mean of the contact loads of the steps since "
          "the last solve (true) or the load of the solve step alone (false)");
+  v.choice("dynamics", dynamics, {"newmark", "quasi_static"},
+           "newmark: the wall has mass (M u'' + K u = f, one Newmark step per solve); "
+           "quasi_static: K u = f at every solve (a massless wall, see relaxation_time)");
+  v.real("newmark_gamma", newmark_gamma, "-", Range::closed(0.5, 1.0),
+         "Newmark gamma (beta = (gamma + 1/2)^2 / 4); 1/2 conserves energy, larger values damp "
+         "the highest modes");
   v.real("relaxation_time", relaxation_time, "s", Range::non_negative(),
          "tau of the surface's relaxation towards the static FE solution, tau du/dt = "
          "u_static - u (0: the surface takes the static solution at once; see coupling/"
@@ -145,6 +151,11 @@ void FemStructureParameters::declare(ParameterVisitor& v) {
 
 void FemStructureParameters::check(const std::string& section) const {
   fem::check_declared_ranges(*this, section);
+  if (dynamics == "newmark" && relaxation_time > 0)
+    throw InputError("Parameter '" + with_section(section, "relaxation_time") +
+                     "' = " + format_real(relaxation_time) + " applies to " +
+                     with_section(section, "dynamics") +
+                     " = quasi_static only (allowed with newmark: 0).");
 }
 
 void StructureParameters::declare(ParameterVisitor& v) {
@@ -152,6 +163,9 @@ void StructureParameters::declare(ParameterVisitor& v) {
            "the caisson as a rigid body (rigid) or a linear-elastic finite-element model carried "
            "by the frame (fem)");
   elastic.declare(v);
+  v.real("rigid_segment_length", rigid_segment_length, "m", Range::non_negative(),
+         "rigid kind: largest segment of the wall outline the particles see (0: half the "
+         "particle spacing)");
   {
     Section s(v, "Geometry");
     geometry.declare(v);
@@ -445,7 +459,9 @@ std::unique_ptr<Structure> make_structure(const StructureParameters& p,
                                 format_real(particle_spacing) + " must be positive");
   p.check();
   if (p.kind == "rigid")
-    return std::make_unique<RigidStructure>(p.motion, p.geometry, 0.5 * particle_spacing);
+    return std::make_unique<RigidStructure>(p.motion, p.geometry,
+                                            p.rigid_segment_length > 0 ? p.rigid_segment_length
+                                                                       : 0.5 * particle_spacing);
   return std::make_unique<FemStructure>(p.fe, p.elastic, p.geometry, p.motion, particle_spacing);
 }
 

@@ -126,6 +126,18 @@ struct FemStructureParameters {
   /// contact mass), far above 1 for a soft wall; with tau the gain is C M / (tau dt).  Stresses
   /// and section resultants are those of the static solution.
   double relaxation_time = 0.0;
+  /// "newmark": the wall has mass, M u'' + K u = f (ElasticStructure::solve_dynamic, one
+  /// Newmark step per coupling step, relative to the frame; the frame's own acceleration is
+  /// not applied); "quasi_static": K u = f at every solve (with relaxation_time).  The dynamic
+  /// wall breaks the quasi-static feedback loop: the contact penalty of a particle (m / dt^2)
+  /// now acts against K + M / (beta dt^2), i.e. against the wall's mass.
+  std::string dynamics = "newmark";
+  /// Newmark gamma (beta = (gamma + 1/2)^2 / 4).  The default 0.9 damps the modes the coupled
+  /// step cannot resolve (period below a few dt: a stiff wall's high modes, excited by the
+  /// impulsive contact forces) and hardly the resolved ones (damping ratio ~ (gamma - 1/2)
+  /// omega dt / 2: 0.5% for omega dt = 0.025, the caisson wall's first mode).  Measured: rigid
+  /// against E = 3e13 Pa differ by 1.0% in the total resistance with gamma = 0.6, 0.2% with 0.9.
+  double newmark_gamma = 0.9;
 
   /// Declares (or reads) every entry; the caller enters the section.
   void declare(ParameterVisitor& v);
@@ -142,6 +154,7 @@ struct StructureParameters {
   fem::CaissonWallGeometry geometry; ///< the wall section (both kinds)
   FrameMotionParameters motion;      ///< the frame motion (both kinds)
   FemStructureParameters fe;         ///< fem only
+  double rigid_segment_length = 0.0; ///< rigid only: outline subdivision [m]; 0 = dx / 2
 
   /// Declares (or reads) `kind`, the elastic entries and the three subsections; the caller
   /// enters "Structure".
@@ -276,8 +289,9 @@ public:
   /// tip_position_x, tip_position_y [m], frame_velocity_y [m/s], contact_force_x,
   /// contact_force_y [N/m], contact_moment [N m/m], applied_force_y [N/m]; FE adds
   /// tip_displacement_x, tip_displacement_y, max_displacement [m], max_von_mises [Pa],
-  /// fe_solves [-] (the FE solve time is elastic_structure().last_solve_seconds(); it is not a
-  /// figure because figures must be reproducible).
+  /// fe_solves [-], kinetic_energy [J/m] (0 when quasi-static) (the FE solve time is
+  /// elastic_structure().last_solve_seconds(); it is not a figure because figures must be
+  /// reproducible).
   virtual std::vector<std::pair<std::string, double>> figures() const;
 
   /// The frame's reference point in the world: motion().centre + motion().translation, the

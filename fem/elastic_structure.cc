@@ -279,6 +279,7 @@ void ElasticStructure<dim>::setup_system() {
   SparsityTools::distribute_sparsity_pattern(dsp, locally_owned_dofs_, mpi_communicator_,
                                              locally_relevant_dofs_);
   system_matrix_.reinit(locally_owned_dofs_, locally_owned_dofs_, dsp, mpi_communicator_);
+  mass_matrix_.reinit(locally_owned_dofs_, locally_owned_dofs_, dsp, mpi_communicator_);
 
   base_rhs_.reinit(locally_owned_dofs_, mpi_communicator_);
   traction_rhs_.reinit(locally_owned_dofs_, mpi_communicator_);
@@ -475,6 +476,7 @@ void ElasticStructure<dim>::assemble_system() {
   AssertThrow(dof_handler_.n_dofs() > 0, ExcMessage("Call setup_system() first."));
   system_matrix_ = 0;
   base_rhs_ = 0;
+  mass_matrix_ = 0;
 
   const QGauss<dim> quadrature(fe_.degree + 1);
   FEValues<dim> fe_values(mapping_, fe_, quadrature,
@@ -482,6 +484,7 @@ void ElasticStructure<dim>::assemble_system() {
   const unsigned int dofs_per_cell = fe_.n_dofs_per_cell();
   const unsigned int n_q = quadrature.size();
   FullMatrix<double> cell_matrix(dofs_per_cell, dofs_per_cell);
+  FullMatrix<double> cell_mass(dofs_per_cell, dofs_per_cell);
   Vector<double> cell_rhs(dofs_per_cell);
   std::vector<types::global_dof_index> local_dof_indices(dofs_per_cell);
   const double lambda = lame_.lambda, mu = lame_.mu, rho = parameters_.density;
@@ -490,6 +493,7 @@ void ElasticStructure<dim>::assemble_system() {
     if (!cell->is_locally_owned())
       continue;
     cell_matrix = 0;
+    cell_mass = 0;
     cell_rhs = 0;
     fe_values.reinit(cell);
     for (unsigned int i = 0; i < dofs_per_cell; ++i) {
@@ -509,11 +513,18 @@ void ElasticStructure<dim>::assemble_system() {
       }
       for (unsigned int q = 0; q < n_q; ++q)
         cell_rhs(i) += fe_values.shape_value(i, q) * rho * gravity_[component_i] * fe_values.JxW(q);
+      for (unsigned int j = 0; j < dofs_per_cell; ++j)
+        if (fe_.system_to_component_index(j).first == component_i)
+          for (unsigned int q = 0; q < n_q; ++q)
+            cell_mass(i, j) +=
+                rho * fe_values.shape_value(i, q) * fe_values.shape_value(j, q) * fe_values.JxW(q);
     }
     cell->get_dof_indices(local_dof_indices);
     constraints_.distribute_local_to_global(cell_matrix, cell_rhs, local_dof_indices,
                                             system_matrix_, base_rhs_);
+    constraints_.distribute_local_to_global(cell_mass, local_dof_indices, mass_matrix_);
   }
+  mass_matrix_.compress(VectorOperation::add);
   system_matrix_.compress(VectorOperation::add);
   base_rhs_.compress(VectorOperation::add);
 
@@ -668,6 +679,174 @@ void ElasticStructure<dim>::solve() {
   constraints_.distribute(x);
   solution_ = x;
   last_solve_seconds_ = timer.wall_time();
+}
+
+template <int dim>
+TrilinosWrappers::MPI::Vector
+ElasticStructure<dim>::owned_copy(const TrilinosWrappers::MPI::Vector& ghosted) const {
+  TrilinosWrappers::MPI::Vector owned(locally_owned_dofs_, mpi_communicator_);
+  for (const auto i : locally_owned_dofs_)
+    owned(i) = ghosted(i);
+  owned.compress(VectorOperation::insert);
+  return owned;
+}
+
+template <int dim>
+void ElasticStructure<dim>::start_dynamics(const double beta, const double gamma) {
+  AssertThrow(assembled_, ExcMessage("Call assemble_system() before start_dynamics()."));
+  if (!(gamma >= 0.5) || !(beta >= 0.25 * (gamma + 0.5) * (gamma + 0.5) - 1e-12) || beta > 0.5)
+    throw InputError("Newmark parameters beta = " + format_real(beta) +
+                     ", gamma = " + format_real(gamma) +
+                     " are not unconditionally stable: need gamma >= 1/2 and (gamma + 1/2)^2 / 4 "
+                     "<= beta <= 1/2.");
+  if (parameters_.solver != "direct")
+    throw InputError("Structure dynamics needs Structure/solver = direct (got '" +
+                     parameters_.solver + "').");
+  if (constraints_.has_inhomogeneities())
+    throw InputError("Structure dynamics needs homogeneous Dirichlet boundaries (the frame "
+                     "carries the prescribed motion).");
+  beta_ = beta;
+  gamma_ = gamma;
+  velocity_.reinit(locally_owned_dofs_, mpi_communicator_);
+  acceleration_.reinit(locally_owned_dofs_, mpi_communicator_);
+  factored_a_ = 0;
+  dynamic_ = true;
+}
+
+template <int dim>
+void ElasticStructure<dim>::solve_dynamic(const double dt) {
+  AssertThrow(dynamic_, ExcMessage("Call start_dynamics() before solve_dynamic()."));
+  AssertThrow(dt > 0 && std::isfinite(dt), ExcMessage("solve_dynamic: dt must be positive"));
+  Timer timer;
+  const double a0 = 1.0 / (beta_ * dt * dt), a2 = 1.0 / (beta_ * dt), a3 = 0.5 / beta_ - 1.0;
+  TrilinosWrappers::MPI::Vector u_old = owned_copy(solution_);
+  // r = f_{n+1} + M (a0 u_n + a2 v_n + a3 a_n)
+  TrilinosWrappers::MPI::Vector history(u_old), rhs(base_rhs_), tmp(u_old);
+  history *= a0;
+  history.add(a2, velocity_, a3, acceleration_);
+  mass_matrix_.vmult(tmp, history);
+  rhs += traction_rhs_;
+  rhs += tmp;
+  const auto factorise = [&]() { factorise_effective(a0); };
+  if (!effective_solver_ || std::abs(a0 - factored_a_) > refactor_tolerance_ * factored_a_)
+    factorise();
+  TrilinosWrappers::MPI::Vector x(u_old), r(rhs);
+  if (a0 == factored_a_) {
+    effective_solver_->solve(x, rhs);
+  } else {
+    // (K + a_f M) x_{k+1} = rhs - (a0 - a_f) M x_k, from x_0 = u_n.
+    const double delta = a0 - factored_a_;
+    TrilinosWrappers::MPI::Vector x_new(u_old);
+    bool converged = false;
+    for (int k = 0; k < 40 && !converged; ++k) {
+      mass_matrix_.vmult(tmp, x);
+      r = rhs;
+      r.add(-delta, tmp);
+      effective_solver_->solve(x_new, r);
+      tmp = x_new;
+      tmp -= x;
+      converged = tmp.l2_norm() <= 1e-14 * std::max(x_new.l2_norm(), 1e-300);
+      x = x_new;
+    }
+    if (!converged) {
+      factorise();
+      effective_solver_->solve(x, rhs);
+    }
+  }
+  constraints_.distribute(x);
+  // a_{n+1} = a0 (u_{n+1} - u_n) - a2 v_n - a3 a_n;  v_{n+1} = v_n + dt ((1 - g) a_n + g a_{n+1})
+  TrilinosWrappers::MPI::Vector a_new(x);
+  a_new -= u_old;
+  a_new *= a0;
+  a_new.add(-a2, velocity_, -a3, acceleration_);
+  velocity_.add(dt * (1.0 - gamma_), acceleration_, dt * gamma_, a_new);
+  acceleration_ = a_new;
+  solution_ = x;
+  last_solver_iterations_ = 0;
+  last_solve_seconds_ = timer.wall_time();
+}
+
+template <int dim>
+void ElasticStructure<dim>::factorise_effective(const double a) {
+  effective_matrix_.copy_from(system_matrix_);
+  effective_matrix_.add(a, mass_matrix_);
+  effective_solver_ = std::make_unique<TrilinosWrappers::SolverDirect>(
+      effective_control_, TrilinosWrappers::SolverDirect::AdditionalData(false, "Amesos_Klu"));
+  effective_solver_->initialize(effective_matrix_);
+  factored_a_ = a;
+  ++n_factorisations_;
+}
+
+template <int dim>
+std::vector<double> ElasticStructure<dim>::interface_velocities() const {
+  const InterfacePolyline& polyline = interface_polyline();
+  std::vector<double> values(polyline.points.size(), 0.0);
+  if (!dynamic_)
+    return values;
+  TrilinosWrappers::MPI::Vector v(locally_owned_dofs_, locally_relevant_dofs_, mpi_communicator_);
+  v = velocity_;
+  for (const LocalFace& face : local_faces_)
+    for (unsigned int j = 0; j < face.vertex_index.size(); ++j)
+      for (unsigned int c = 0; c < dim; ++c)
+        values[face.vertex_index[j] * dim + c] = v(face.vertex_dofs[j * dim + c]);
+  return sum_over_processes(std::move(values));
+}
+
+template <int dim>
+double ElasticStructure<dim>::kinetic_energy() const {
+  if (!dynamic_)
+    return 0.0;
+  TrilinosWrappers::MPI::Vector mv(velocity_);
+  mass_matrix_.vmult(mv, velocity_);
+  return 0.5 * (mv * velocity_);
+}
+
+template <int dim>
+double ElasticStructure<dim>::strain_energy() const {
+  const TrilinosWrappers::MPI::Vector u = owned_copy(solution_);
+  TrilinosWrappers::MPI::Vector ku(u);
+  system_matrix_.vmult(ku, u);
+  return 0.5 * (ku * u);
+}
+
+template <int dim>
+double ElasticStructure<dim>::load_work() const {
+  const TrilinosWrappers::MPI::Vector u = owned_copy(solution_);
+  TrilinosWrappers::MPI::Vector f(base_rhs_);
+  f += traction_rhs_;
+  return f * u;
+}
+
+template <int dim>
+std::vector<double> ElasticStructure<dim>::dynamic_state_values() const {
+  std::vector<double> values;
+  if (!dynamic_)
+    return values;
+  for (const auto i : locally_owned_dofs_)
+    values.push_back(velocity_(i));
+  for (const auto i : locally_owned_dofs_)
+    values.push_back(acceleration_(i));
+  values.push_back(factored_a_); // the next step iterates on the same factorisation
+  return values;
+}
+
+template <int dim>
+void ElasticStructure<dim>::set_dynamic_state_values(const std::vector<double>& values) {
+  if (!dynamic_)
+    return;
+  const std::size_t n = locally_owned_dofs_.n_elements();
+  AssertThrow(values.size() == 2 * n + 1,
+              ExcMessage("set_dynamic_state_values: " + std::to_string(values.size()) +
+                         " values for 2 x " + std::to_string(n) + " locally owned DoFs + 1"));
+  std::size_t k = 0;
+  for (const auto i : locally_owned_dofs_)
+    velocity_(i) = values[k++];
+  for (const auto i : locally_owned_dofs_)
+    acceleration_(i) = values[k++];
+  velocity_.compress(VectorOperation::insert);
+  acceleration_.compress(VectorOperation::insert);
+  if (values[k] > 0 && values[k] != factored_a_)
+    factorise_effective(values[k]);
 }
 
 template <int dim>

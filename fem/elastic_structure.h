@@ -167,6 +167,36 @@ public:
   /// assemble_system(); collective.
   void solve();
 
+  /// Switches to structural dynamics, M u'' + K u = f, integrated by Newmark's method with
+  /// (beta, gamma) from the current solution at rest (u' = 0, u'' = 0: right after solve() of
+  /// the self-weight this is an equilibrium).  M is the consistent mass matrix of `density`.
+  /// beta = 1/4, gamma = 1/2 is the average-acceleration rule (energy-conserving); gamma > 1/2,
+  /// beta = (gamma + 1/2)^2 / 4 damps the highest modes.  Needs the direct solver and
+  /// homogeneous Dirichlet boundaries.
+  void start_dynamics(double beta, double gamma);
+  /// Whether start_dynamics() was called.
+  bool dynamic() const { return dynamic_; }
+  /// One Newmark step of length dt under the self-weight and the current tractions;
+  /// collective.  The effective matrix K + M / (beta dt^2) is factorised once and again only
+  /// when dt changes by more than 1%; in between the exact system is solved by the iteration
+  /// (K + a_f M) x_{k+1} = r - (a - a_f) M x_k with the factorised a_f (it contracts by
+  /// |a - a_f| / a_f per sweep, to 1e-14 relative).
+  void solve_dynamic(double dt);
+  /// The velocity at every polyline vertex (dim values per vertex) [m/s]; zero without
+  /// dynamics; collective.
+  std::vector<double> interface_velocities() const;
+  /// Kinetic energy 1/2 v^T M v and strain energy 1/2 u^T K u [J per unit thickness in 2D];
+  /// collective.
+  double kinetic_energy() const;
+  double strain_energy() const;
+  /// The work potential of the loads, f^T u (self-weight and tractions) [J]; collective.
+  double load_work() const;
+  /// The relative change of 1 / (beta dt^2) beyond which solve_dynamic() refactorises
+  /// (default 0.01; 0: at every change of dt).
+  void set_refactorisation_tolerance(double tolerance) { refactor_tolerance_ = tolerance; }
+  /// Number of factorisations of the effective matrix so far (dynamics).
+  unsigned int n_dynamic_factorisations() const { return n_factorisations_; }
+
   /// The coupling boundary as a polyline (after setup_system()); throws if the coupling
   /// boundary is not one connected piece.
   const InterfacePolyline& interface_polyline() const;
@@ -202,6 +232,11 @@ public:
   /// the inverse (which also restores the initial guess of the next iterative solve).
   std::vector<double> solution_values() const;
   void set_solution_values(const std::vector<double>& values);
+  /// Restart of a dynamic structure: the locally owned velocity and acceleration values and the
+  /// factorised 1 / (beta dt^2) (concatenated), and the inverse (which refactorises there, so
+  /// that the continuation is bit-for-bit).
+  std::vector<double> dynamic_state_values() const;
+  void set_dynamic_state_values(const std::vector<double>& values);
   /// The DoF handler.
   const dealii::DoFHandler<dim>& dof_handler() const { return dof_handler_; }
   /// The (refined) triangulation.
@@ -242,6 +277,11 @@ private:
   void setup_interface();
   void setup_solver();
   void assemble_traction_load();
+  /// Factorises K + a M (dynamics).
+  void factorise_effective(double a);
+  /// The locally owned entries of a ghosted vector as a vector without ghosts.
+  dealii::TrilinosWrappers::MPI::Vector
+  owned_copy(const dealii::TrilinosWrappers::MPI::Vector& ghosted) const;
   /// Sums `local` over the processes (each entry is written by one process).
   std::vector<double> sum_over_processes(std::vector<double> local) const;
 
@@ -265,6 +305,17 @@ private:
   dealii::TrilinosWrappers::MPI::Vector traction_rhs_;  ///< traction load, constraints applied
   dealii::TrilinosWrappers::MPI::Vector traction_load_; ///< traction load, ghosted, no constraints
   dealii::TrilinosWrappers::MPI::Vector solution_;      ///< ghosted
+  dealii::TrilinosWrappers::SparseMatrix mass_matrix_;  ///< consistent mass (dynamics)
+  dealii::TrilinosWrappers::SparseMatrix effective_matrix_; ///< K + a_f M (dynamics)
+  std::unique_ptr<dealii::TrilinosWrappers::SolverDirect> effective_solver_;
+  dealii::TrilinosWrappers::MPI::Vector velocity_;     ///< u' (owned entries)
+  dealii::TrilinosWrappers::MPI::Vector acceleration_; ///< u'' (owned entries)
+  dealii::SolverControl effective_control_;
+  bool dynamic_ = false;
+  double beta_ = 0.25, gamma_ = 0.5;
+  double factored_a_ = 0; ///< a_f = 1 / (beta dt_f^2) of the factorisation
+  double refactor_tolerance_ = 0.01;
+  unsigned int n_factorisations_ = 0;
 
   dealii::SolverControl solver_control_;
   std::unique_ptr<dealii::TrilinosWrappers::SolverDirect> direct_solver_;

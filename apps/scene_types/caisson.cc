@@ -294,8 +294,10 @@ public:
   }
 
   void finish(const std::string& out_dir, Json& summary) override {
-    // a report depth the run ended on (final_depth) that was not yet written
-    while (next_report_ < report_depths_.size() &&
+    // a report depth the run ended on (final_depth) that was not yet written (not after an
+    // instability: only the reports of good states are kept)
+    const bool failed = summary.contains("message");
+    while (!failed && next_report_ < report_depths_.size() &&
            report_depths_[next_report_] <= depth() + 0.5 * dx_)
       write_report(report_depths_[next_report_++]);
     structure_object_->write_output(out_dir, system_->step_count(), system_->time());

@@ -36,6 +36,14 @@ using namespace caisson::coupling;
 
 namespace {
 
+/// The FE structure settings of the quasi-static (massless) wall, whose contracts the tests
+/// below check (the default is the dynamic, Newmark wall).
+FemStructureParameters quasi_static() {
+  FemStructureParameters p;
+  p.dynamics = "quasi_static";
+  return p;
+}
+
 /// The outline as a ContactSurface in the structure frame (for closest_point()).
 ContactSurface as_surface(const InterfacePolyline& p) {
   return DisplacementMapping(p, PolylineOrientation::structure_on_left).surface({}, {}, {});
@@ -425,7 +433,7 @@ TEST_CASE("rigid structure: contact resultant and surface", "[coupling][structur
 TEST_CASE("FE structure: equilibrium, surface and motion", "[coupling][structure][fem]") {
   const fem::CaissonWallGeometry g;
   const fem::ElasticParameters e;
-  FemStructure s(FemStructureParameters{}, e, g, FrameMotionParameters{}, 0.2);
+  FemStructure s(quasi_static(), e, g, FrameMotionParameters{}, 0.2);
   const fem::ElasticStructure<2>& fe = s.elastic_structure();
   CHECK(s.kind() == "fem");
   CHECK(s.n_solves() == 1);
@@ -510,7 +518,7 @@ TEST_CASE("FE structure: a very stiff wall moves as the rigid one", "[coupling][
   for (const double E : {3e13, 3e10}) {
     fem::ElasticParameters e;
     e.youngs_modulus = E;
-    FemStructure s(FemStructureParameters{}, e, g, m, 0.2);
+    FemStructure s(quasi_static(), e, g, m, 0.2);
     RigidStructure r(m, g, 0.1);
     double t = 0;
     for (int step = 0; step < 3; ++step) {
@@ -575,7 +583,7 @@ TEST_CASE("FE structure: sub-cycling holds the displacement between solves",
   const FrameMotionParameters m;
   const double pressure[3] = {1e4, 3e4, 2e4};
   for (const bool average : {true, false}) {
-    FemStructureParameters sub;
+    FemStructureParameters sub = quasi_static();
     sub.solve_every = 2;
     sub.average_loads = average;
     FemStructure s(sub, e, g, m, 0.2);
@@ -603,7 +611,7 @@ TEST_CASE("FE structure: sub-cycling holds the displacement between solves",
     }
     // Call 2 solved with the mean of the loads of calls 1 and 2 (average) or call 2's alone.
     const double p_expected = average ? 0.5 * (pressure[1] + pressure[2]) : pressure[2];
-    FemStructure ref(FemStructureParameters{}, e, g, m, 0.2);
+    FemStructure ref(quasi_static(), e, g, m, 0.2);
     std::vector<double> points, forces;
     surface_pressure(ref, p_expected, points, forces);
     ref.set_contact_forces(points, forces);
@@ -624,6 +632,43 @@ TEST_CASE("FE structure: sub-cycling holds the displacement between solves",
     for (std::size_t i = 0; i < v.size(); i += 2 * 11)
       CHECK(v[i] == Approx((x_after[2][i] - x_after[0][i]) / 2e-3).margin(1e-9));
   }
+}
+
+TEST_CASE("FE structure: the dynamic wall settles on the static solution",
+          "[coupling][structure][fem]") {
+  // The Newmark wall (the default) under a constant outer pressure: the damped scheme
+  // (gamma = 0.9) at dt = 0.2 s (omega_1 dt ~ 1 for the concrete wall's first bending mode)
+  // rings down onto the quasi-static solution under the same load; after 150 steps the
+  // displacement agrees to 1e-4 and the surface moves with the frame (1e-6 m/s).
+  const fem::CaissonWallGeometry g;
+  const fem::ElasticParameters e;
+  FrameMotionParameters m;
+  m.velocity_schedule = "0:0";
+  FemStructure dyn(FemStructureParameters{}, e, g, m, 0.2);
+  FemStructure stat(quasi_static(), e, g, m, 0.2);
+  REQUIRE(dyn.elastic_structure().dynamic());
+  double t = 0;
+  for (int step = 0; step < 150; ++step) {
+    for (FemStructure* s : {&dyn, &stat}) {
+      std::vector<double> points, forces;
+      surface_pressure(*s, 2e5, points, forces);
+      s->set_contact_forces(points, forces);
+      s->advance(t, 0.2);
+    }
+    t += 0.2;
+  }
+  const auto& ud = dyn.interface_displacements();
+  const auto& us = stat.interface_displacements();
+  double u_max = 0, diff = 0, v_max = 0;
+  for (std::size_t i = 0; i < ud.size(); ++i) {
+    u_max = std::max(u_max, std::abs(us[i]));
+    diff = std::max(diff, std::abs(ud[i] - us[i]));
+    v_max = std::max(v_max, std::abs(dyn.surface().velocities[i]));
+  }
+  INFO("|u_dyn - u_static| = " << diff << " of " << u_max << ", max surface velocity " << v_max);
+  CHECK(u_max > 1e-3);
+  CHECK(diff < 1e-4 * u_max);
+  CHECK(v_max < 1e-6);
 }
 
 TEST_CASE("FE structure: free mode moves the frame as the rigid structure does",

@@ -663,3 +663,136 @@ TEST_CASE("report: re-solve time of the caisson wall", "[.report][fem]") {
                   << s.last_solver_iterations() << '\n';
     }
 }
+
+// ---------------------------------------------------------------------------------------------
+namespace {
+/// A weightless cantilever L x h (plane stress, Q2), clamped at x = 0 (id 0), with a uniform
+/// shear traction on x = L (id 1, the coupling boundary) of total force P (per unit thickness).
+struct DynamicCantilever {
+  static constexpr double L = 10.0, h = 0.5, E = 1e9, rho = 2500.0, P = -1e3;
+  DynamicCantilever() {
+    dealii::GridGenerator::subdivided_hyper_rectangle(tria, {40, 2}, Point<2>(0, -h / 2),
+                                                      Point<2>(L, h / 2), true);
+    ElasticParameters p;
+    p.youngs_modulus = E;
+    p.poisson_ratio = 0.0;
+    p.density = rho;
+    p.gravity = {0.0, 0.0};
+    p.plane = "stress";
+    s = std::make_unique<ElasticStructure<2>>(tria, p, std::vector<dealii::types::boundary_id>{1});
+    s->add_dirichlet_boundary(0);
+    s->setup_system();
+    s->assemble_system();
+    const InterfaceQuadrature& q = s->interface_quadrature();
+    tractions.assign(2 * q.size(), 0.0);
+    for (std::size_t k = 0; k < q.size(); ++k)
+      tractions[2 * k + 1] = P / h;
+    const auto& poly = s->interface_polyline();
+    double best = 1e300;
+    for (std::size_t i = 0; i < poly.n_vertices(); ++i)
+      if (std::abs(poly.points[2 * i + 1]) < best) {
+        best = std::abs(poly.points[2 * i + 1]);
+        tip = i;
+      }
+  }
+  double tip_deflection() const { return s->interface_displacements()[2 * tip + 1]; }
+  /// Euler-Bernoulli first natural period 2 pi / (1.8751^2 sqrt(E I / (rho A L^4))).
+  static double period() {
+    const double I = h * h * h / 12.0, A = h;
+    return 2 * M_PI / (1.8751 * 1.8751 * std::sqrt(E * I / (rho * A * L * L * L * L)));
+  }
+  dealii::Triangulation<2> tria;
+  std::unique_ptr<ElasticStructure<2>> s;
+  std::vector<double> tractions;
+  std::size_t tip = 0;
+};
+} // namespace
+
+TEST_CASE("dynamics: Newmark conserves energy and the cantilever swings at its first period",
+          "[fem][dynamics]") {
+  // A suddenly applied, constant tip load on a cantilever at rest.  (1) The average-
+  // acceleration rule (beta = 1/4, gamma = 1/2) conserves H = 1/2 v^T M v + 1/2 u^T K u - f^T u
+  // exactly for a linear system under a constant load, up to the round-off of the direct
+  // solves: bound 1e-8 of the strain energy (measured 3.6e-10).  (The first step starts from the
+  // acceleration of the unloaded rest state, not M^-1 f, so H is conserved from the first step on.)
+  // (2) The tip swings about the static deflection with the first bending period; Euler-Bernoulli
+  // at L/h = 20 (shear and rotary inertia lower the frequency by ~0.3%, the Q2 mesh and dt = T/100
+  // by less): bound 1.5% on the period and 3% on the mean deflection over two periods.
+  DynamicCantilever c;
+  c.s->set_interface_tractions(c.tractions);
+  c.s->solve();
+  const double u_static = c.tip_deflection();
+  // the static Euler-Bernoulli tip deflection P L^3 / (3 E I) (shear adds ~0.2% at L/h = 20)
+  const double I = c.h * c.h * c.h / 12.0;
+  CHECK(u_static == Approx(c.P * c.L * c.L * c.L / (3 * c.E * I)).epsilon(0.01));
+
+  DynamicCantilever d;
+  d.s->solve(); // u = 0: at rest, no load
+  d.s->start_dynamics(0.25, 0.5);
+  d.s->set_interface_tractions(d.tractions);
+  const double T = DynamicCantilever::period(), dt = T / 100;
+  std::vector<double> t, u;
+  double h_max = 0, e_max = 0, h_first = 0;
+  for (int n = 1; n <= 300; ++n) {
+    d.s->solve_dynamic(dt);
+    const double H = d.s->kinetic_energy() + d.s->strain_energy() - d.s->load_work();
+    if (n == 1)
+      h_first = H;
+    h_max = std::max(h_max, std::abs(H - h_first));
+    e_max = std::max(e_max, d.s->strain_energy());
+    t.push_back(n * dt);
+    u.push_back(d.tip_deflection());
+  }
+  INFO("energy: max |H| " << h_max << ", max strain energy " << e_max);
+  CHECK(h_max < 1e-8 * e_max);
+  // upward crossings of the static deflection (the tip moves in -y: u - u_static changes sign
+  // from + to -) give the period
+  std::vector<double> crossings;
+  for (std::size_t k = 1; k < u.size(); ++k) {
+    const double a = u[k - 1] - u_static, b = u[k] - u_static;
+    if (a > 0 && b <= 0)
+      crossings.push_back(t[k - 1] + dt * a / (a - b));
+  }
+  REQUIRE(crossings.size() >= 3);
+  const double measured = (crossings.back() - crossings.front()) / (crossings.size() - 1);
+  INFO("period: measured " << measured << " s, Euler-Bernoulli " << T << " s");
+  CHECK(measured == Approx(T).epsilon(0.015));
+  double mean = 0;
+  const std::size_t n0 = u.size() - 200;
+  for (std::size_t k = n0; k < u.size(); ++k)
+    mean += u[k] / 200.0;
+  CHECK(mean == Approx(u_static).epsilon(0.03));
+  CHECK(d.s->n_dynamic_factorisations() == 1);
+
+  // A step 0.3% longer (a = 1/(beta dt^2) 0.6% smaller) reuses the factorisation: the
+  // iteration solves the exact system; a structure told to refactorise at every change of dt
+  // gives the same state to 1e-10.
+  DynamicCantilever e, f;
+  f.s->set_refactorisation_tolerance(0.0);
+  for (DynamicCantilever* x : {&e, &f}) {
+    x->s->solve();
+    x->s->start_dynamics(0.3025, 0.6);
+    x->s->set_interface_tractions(x->tractions);
+    x->s->solve_dynamic(dt);
+    x->s->solve_dynamic(1.003 * dt);
+  }
+  CHECK(e.s->n_dynamic_factorisations() == 1);
+  CHECK(f.s->n_dynamic_factorisations() == 2);
+  const auto ue = e.s->solution_values(), uf = f.s->solution_values();
+  const auto ve = e.s->dynamic_state_values(), vf = f.s->dynamic_state_values();
+  double du = 0, nu = 0, dv = 0, nv = 0;
+  for (std::size_t k = 0; k < ue.size(); ++k) {
+    du = std::max(du, std::abs(ue[k] - uf[k]));
+    nu = std::max(nu, std::abs(uf[k]));
+  }
+  for (std::size_t k = 0; k + 1 < ve.size(); ++k) { // the last entry: the factorised a
+    dv = std::max(dv, std::abs(ve[k] - vf[k]));
+    nv = std::max(nv, std::abs(vf[k]));
+  }
+  INFO("iterated against refactorised: displacement " << du / nu
+                                                      << ", velocity and "
+                                                         "acceleration "
+                                                      << dv / nv);
+  CHECK(du < 1e-10 * nu);
+  CHECK(dv < 1e-10 * nv);
+}

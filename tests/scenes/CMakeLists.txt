@@ -198,11 +198,11 @@ caisson_scene_test(stability_caisson_stiff_soil caisson.prm
       Soil/youngs_modulus=4.5e9 Output/plots=false
   CHECK --expect "final_blade_depth > 0.49" LABELS stability TIMEOUT 900)
 # Rigid against deformable (issue 5): the same reduced scene to 2 m with the rigid caisson and
-# with a very stiff FE caisson (E = 3e13 Pa), resistances averaged over the whole 2 m.  Measured:
-# EPWP under the blade 0.72% apart, total resistance 1.25% (before the porosity bound of
-# Mixture/min_water_completeness: 0.76% and 1.6%).  A rigid run with the tip moved by 1e-6 m
-# differs by 1e-6: the difference is systematic, not chaotic; not yet explained (see
-# docs/caisson.md).  Bounds: 1% on the EPWP, 3% on the total.
+# with a very stiff FE caisson (E = 3e13 Pa, Newmark dynamics, gamma = 0.9), resistances
+# averaged over the whole 2 m.  Measured 2026-12-15: EPWP under the blade 0.06% apart, total
+# resistance 0.21% (with gamma = 0.6: 0.73% and 1.0%; quasi-static FE: 0.72% and 1.25%; the
+# wall's unresolved high modes, excited by the impulsive contact forces, feed their velocity
+# into the contact).  Bound: 1% on both (the issue's).
 set(CAISSON_MODE_CASE ${CAISSON_SMALL} Caisson/final_depth=2 "Caisson/report_depths=2"
     Caisson/averaging_window=2 Output/plots=false)
 caisson_scene_test(caisson_mode_rigid caisson.prm SET ${CAISSON_MODE_CASE} Structure/kind=rigid
@@ -214,22 +214,42 @@ caisson_scene_test(caisson_mode_fem_stiff caisson.prm SET ${CAISSON_FEM_STIFF}
 add_test(NAME caisson_rigid_vs_fem:compare
          COMMAND ${CAISSON_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/compare_runs.py
                  ${CAISSON_TEST_OUT}/caisson_mode_rigid ${CAISSON_TEST_OUT}/caisson_mode_fem_stiff
-                 reports.d2m.epwp_blade:0.01 reports.d2m.total_resistance:0.03)
+                 reports.d2m.epwp_blade:0.01 reports.d2m.total_resistance:0.01)
 set_tests_properties(caisson_rigid_vs_fem:compare PROPERTIES
                      FIXTURES_REQUIRED "caisson_mode_rigid;caisson_mode_fem_stiff"
                      LABELS validation)
-# A soft FE caisson (E = 3e7 Pa, 24 m wall) is not stable under the stiff contact: it stops
-# with a message that names the cause (measured: the contact step collapses without
-# relaxation; with Structure/FE/relaxation_time = 5 s a water particle under the blade is
-# crushed, density ratio 7.3 at 0.86 s).
+# A soft FE caisson (E = 3e7 Pa, 24 m wall) and concrete (E = 3e10 Pa) with the dynamic wall run
+# to the end (issue 5: they stay bounded).  Measured: soft tip deflection 0.37 m, total resistance
+# 48% below the rigid one (the wall bends away from the soil); concrete 5.6 mm, 0.33% from the
+# rigid one.  (The quasi-static FE wall stopped with a message for both: the massless wall and
+# the contact penalty form a loop of gain C m / dt^2.)
+caisson_scene_test(stability_caisson_soft_fem caisson.prm
+  SET ${CAISSON_MODE_CASE} Structure/kind=fem Structure/youngs_modulus=3e7
+  CHECK --expect "final_blade_depth > 1.99" --expect "reports.d2m.max_displacement > 0.05"
+        --expect "reports.d2m.max_displacement < 1.0"
+  LABELS stability TIMEOUT 900)
+caisson_scene_test(caisson_mode_fem_concrete caisson.prm
+  SET ${CAISSON_MODE_CASE} Structure/kind=fem Structure/youngs_modulus=3e10
+  CHECK --expect "final_blade_depth > 1.99" TIMEOUT 900)
+add_test(NAME caisson_rigid_vs_fem_concrete:compare
+         COMMAND ${CAISSON_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/compare_runs.py
+                 ${CAISSON_TEST_OUT}/caisson_mode_rigid ${CAISSON_TEST_OUT}/caisson_mode_fem_concrete
+                 reports.d2m.epwp_blade:0.02 reports.d2m.total_resistance:0.03)
+set_tests_properties(caisson_rigid_vs_fem_concrete:compare PROPERTIES
+                     FIXTURES_REQUIRED "caisson_mode_rigid;caisson_mode_fem_concrete"
+                     LABELS validation)
 set(CAISSON_SMALL_ARGS)
 foreach(s ${CAISSON_MODE_CASE})
   list(APPEND CAISSON_SMALL_ARGS --set ${s})
 endforeach()
-caisson_input_test(stability:caisson_soft_fem 3 "Unstable"
+# The quasi-static FE wall (Structure/FE/dynamics = quasi_static) with a soft wall still stops with
+# a message naming the cause (the time step collapses under the 'contact' criterion).
+caisson_input_test(stability:caisson_soft_fem_quasi_static 3 "Unstable"
   ${CAISSON_SCENES}/caisson.prm ${CAISSON_SMALL_ARGS} --set Structure/kind=fem
-  --set Structure/youngs_modulus=3e7 --output ${CAISSON_TEST_OUT}/soft_fem)
-set_tests_properties(stability:caisson_soft_fem PROPERTIES LABELS stability TIMEOUT 600)
+  --set Structure/youngs_modulus=3e7 --set Structure/FE/dynamics=quasi_static
+  --output ${CAISSON_TEST_OUT}/soft_fem)
+set_tests_properties(stability:caisson_soft_fem_quasi_static PROPERTIES LABELS stability
+                     TIMEOUT 600)
 
 # ---- restart (issue 6): a run continued from a checkpoint is bit-for-bit the uninterrupted one -
 # caisson_restart_test(NAME BASE_TEST SETS...): continues BASE_TEST's run from its checkpoint
