@@ -148,7 +148,7 @@ int run_benchmark(Scene& scene, const RunOptions& options) {
   const double pss = static_cast<double>(moving) * options.benchmark_steps / wall;
   const auto& t = sys->timers();
   const double per = 1e3 / options.benchmark_steps;
-  const double total = t.neighbours + t.interactions + t.integration;
+  const double total = t.neighbours + t.interactions + t.integration + t.structure;
   std::printf("benchmark: scene %s, %ld moving particles (%s), %d threads\n", scene.type().c_str(),
               moving, counts.dump(-1).c_str(), omp_get_max_threads());
   std::printf("  steps: %d, wall %.3f s, %.3f ms per step\n", options.benchmark_steps, wall,
@@ -158,6 +158,9 @@ int run_benchmark(Scene& scene, const RunOptions& options) {
               "integration %.3f ms (%.0f%%)\n",
               t.neighbours * per, 100 * t.neighbours / total, t.interactions * per,
               100 * t.interactions / total, t.integration * per, 100 * t.integration / total);
+  if (t.structure > 0)
+    std::printf("  structure (contact-load mapping + solve): %.3f ms (%.1f%% of the step)\n",
+                t.structure * per, 100 * t.structure / total);
   Json j = Json::object();
   j["scene"] = scene.type();
   j["particles"] = counts;
@@ -169,6 +172,7 @@ int run_benchmark(Scene& scene, const RunOptions& options) {
   split["neighbours_ms"] = t.neighbours * per;
   split["interactions_ms"] = t.interactions * per;
   split["integration_ms"] = t.integration * per;
+  split["structure_ms"] = t.structure * per;
   j["per_step"] = split;
   fs::create_directories(options.output_dir);
   write_file_atomically((fs::path(options.output_dir) / "benchmark.json").string(),
@@ -385,6 +389,7 @@ int run_scene(Scene& scene, const RunOptions& options) {
     tj["neighbours"] = t.neighbours;
     tj["interactions"] = t.interactions;
     tj["integration"] = t.integration;
+    tj["structure"] = t.structure;
     tj["output_and_other"] = t.other;
     summary["timers_seconds"] = tj;
   }

@@ -5,6 +5,7 @@
 /// advance(t, dt): coupling::Structure (rigid caisson, FE caisson) or coupling::RigidPolygon.
 
 #include <algorithm>
+#include <chrono>
 
 #include "sph/solver/system.h"
 
@@ -27,9 +28,12 @@ sph::TimeStepChoice coupled_step(sph::ParticleSystem<2>& sph, StructureT& struct
   // 4. Contact (eqs 20-22): the particles' contact forces; their reactions go to the structure
   //    (FE: mapped to the boundary quadrature points).
   sph.apply_contact(choice.dt);
+  const auto t0 = std::chrono::steady_clock::now();
   structure.set_contact_forces(sph.contact_points(), sph.contact_forces());
   // 5. The structure advances: rigid motion, FE solve.
   structure.advance(sph.time(), choice.dt);
+  sph.timers().structure +=
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   // 6. The particles advance (kick, implicit drag, drift) and are checked.
   sph.integrate(choice.dt, choice.criterion);
   sph.check_state();

@@ -204,6 +204,13 @@ std::vector<std::pair<std::string, double>> FemStructure::figures() const {
   return f;
 }
 
+std::vector<std::array<double, 6>> FemStructure::section_table() const {
+  std::vector<std::array<double, 6>> rows;
+  for (const fem::SectionResultant& s : impl_->elastic->section_resultants(impl_->section_heights))
+    rows.push_back({s.height, s.x_min, s.x_max, s.normal_force, s.shear_force, s.bending_moment});
+  return rows;
+}
+
 void FemStructure::write_output(const std::string& dir, const long step, const double time) {
   Impl& d = *impl_;
   Structure::write_output(dir, step, time);

@@ -293,6 +293,10 @@ public:
   /// elastic_structure().last_solve_seconds(); it is not a figure because figures must be
   /// reproducible).
   virtual std::vector<std::pair<std::string, double>> figures() const;
+  /// The wall's section resultants now, one row per cut along the height: height, x_min,
+  /// x_max, normal force N, shear force V, bending moment M (fem/elastic_structure.h
+  /// SectionResultant); empty for a rigid structure.
+  virtual std::vector<std::array<double, 6>> section_table() const { return {}; }
 
   /// The frame's reference point in the world: motion().centre + motion().translation, the
   /// blade tip [m].
@@ -412,6 +416,7 @@ public:
   void write_output(const std::string& dir, long step, double time) override;
   /// The rigid figures plus the FE ones (see Structure::figures()).
   std::vector<std::pair<std::string, double>> figures() const override;
+  std::vector<std::array<double, 6>> section_table() const override;
 
   /// The FE model (for checks and outputs; include fem/elastic_structure.h to use it).
   const fem::ElasticStructure<2>& elastic_structure() const;

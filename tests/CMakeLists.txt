@@ -36,5 +36,22 @@ caisson_add_test_executable(test_sph sph LIBRARIES caisson_sph)
 caisson_add_test_executable(test_fem fem OWN_MAIN LIBRARIES caisson_fem)
 caisson_add_test_executable(test_coupling coupling OWN_MAIN LIBRARIES caisson_coupling)
 
+# The FE classes under MPI (issue 5): every test_fem case is collective and runs on two
+# processes (a parallel::distributed triangulation splits the wall between them).
+find_package(MPI COMPONENTS CXX)
+if(MPIEXEC_EXECUTABLE AND TARGET test_fem)
+  set(CAISSON_MPIEXEC_FLAGS)
+  execute_process(COMMAND ${MPIEXEC_EXECUTABLE} --version OUTPUT_VARIABLE mpi_version
+                  ERROR_QUIET)
+  if(mpi_version MATCHES "Open MPI|OpenRTE")
+    set(CAISSON_MPIEXEC_FLAGS --allow-run-as-root --oversubscribe)
+  endif()
+  add_test(NAME test_fem:mpirun_np2
+           COMMAND ${MPIEXEC_EXECUTABLE} ${CAISSON_MPIEXEC_FLAGS} ${MPIEXEC_NUMPROC_FLAG} 2
+                   $<TARGET_FILE:test_fem>)
+  set_tests_properties(test_fem:mpirun_np2 PROPERTIES LABELS unit TIMEOUT 300
+                                                      ENVIRONMENT "${CAISSON_TEST_ENVIRONMENT}")
+endif()
+
 # Validation scenes and command-line checks (each adds its own ctest entries with labels).
 add_subdirectory(scenes)

@@ -28,6 +28,7 @@
 /// below the blade of width D and height epwp_box_height.
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <fstream>
 #include <limits>
@@ -315,6 +316,14 @@ public:
       for (std::size_t k = 0; k < rep.bin_depth.size(); ++k)
         f << format_real(rep.bin_depth[k]) << "," << format_real(rep.pressure[k]) << ","
           << format_real(rep.k0_reference[k]) << "\n";
+      if (!rep.sections.empty()) {
+        std::ofstream h(out_dir + "/wall_sections_" + tag + ".csv");
+        h << "height,x_min,x_max,normal_force,shear_force,bending_moment\n";
+        for (const auto& row : rep.sections)
+          h << format_real(row[0]) << "," << format_real(row[1]) << "," << format_real(row[2])
+            << "," << format_real(row[3]) << "," << format_real(row[4]) << ","
+            << format_real(row[5]) << "\n";
+      }
       std::ofstream g(out_dir + "/pore_pressure_" + tag + ".csv");
       g << "x,y,pwp,epwp\n";
       for (std::size_t k = 0; k < rep.x.size(); ++k)
@@ -401,6 +410,10 @@ public:
       }
       a.put_text(p + "figure_names", names);
       a.put(p + "figure_values", values);
+      std::vector<double> sections;
+      for (const auto& row : r.sections)
+        sections.insert(sections.end(), row.begin(), row.end());
+      a.put(p + "sections", sections);
     }
     structure_object_->save_state(a, "structure.");
   }
@@ -454,6 +467,10 @@ public:
       std::string name;
       for (std::size_t j = 0; std::getline(names, name) && j < values.size(); ++j)
         r.structure_figures.emplace_back(name, values[j]);
+      const auto& sections = a.array(p + "sections");
+      for (std::size_t j = 0; j + 6 <= sections.size(); j += 6)
+        r.sections.push_back({sections[j], sections[j + 1], sections[j + 2], sections[j + 3],
+                              sections[j + 4], sections[j + 5]});
       reports_.push_back(std::move(r));
     }
     structure_object_->load_state(a, "structure.");
@@ -467,6 +484,7 @@ private:
     double epwp_blade = 0, epwp_max = 0, peak_pressure = 0, peak_depth = 0;
     double total = 0, outer = 0, inner = 0, blade = 0;
     std::vector<std::pair<std::string, double>> structure_figures;
+    std::vector<std::array<double, 6>> sections; ///< FE: wall section resultants at the report
   };
 
   static std::string depth_tag(double d) {
@@ -688,6 +706,7 @@ private:
       r.epwp.push_back(w.epwp[k]);
     }
     r.structure_figures = structure_object_->figures();
+    r.sections = structure_object_->section_table();
     reports_.push_back(std::move(r));
     window_sum_.clear();
     bins_.clear();

@@ -37,7 +37,8 @@ struct StepTimers {
   double neighbours = 0.0;   ///< cell lists and reordering
   double interactions = 0.0; ///< pressure, wall extrapolation, pair loops
   double integration = 0.0;  ///< leapfrog update and state checks
-  double other = 0.0;        ///< everything else the caller adds (output, structure)
+  double structure = 0.0;    ///< the structure's share of a coupled step: load mapping + solve
+  double other = 0.0;        ///< everything else the caller adds (output, checkpoints)
 };
 
 /// Statistics of the last rate evaluation, per phase (for the time-step criteria).

@@ -2,6 +2,7 @@
 // fields, Darcy balance) and its implicit integration.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <string>
@@ -201,4 +202,49 @@ TEST_CASE("The CG drag solve agrees with the direct (LDL^T) solve", "[sph][mixtu
   }
   CHECK(scale > 1e-3);
   CHECK(diff < 1e-6 * std::max(scale, 1.0));
+}
+
+TEST_CASE("Sparse water next to soil: the porosity bound Omega >= min_water_completeness",
+          "[sph][mixture][porosity]") {
+  // One water particle just outside a soil block (no other water): its own kernel sum Omega is
+  // dx^2 W(0) ~ 0.33, far below the ~1 of filled space, and the soil's solid fraction there is
+  // S ~ 0.1.  n = 1 - S / max(Omega, bound): with the default bound 0.5 the particle gets
+  // 1 - S / 0.5; without it (bound 0) S / Omega gives a false, smaller porosity (the crushing
+  // intrinsic density rho / n that stopped the caisson run had S / Omega near 1).  S and
+  // Omega are recomputed here from the kernel (independent of the pair loop).
+  double n_with = 0, n_without = 0;
+  for (const double bound : {0.5, 0.0}) {
+    const double dx = 0.05;
+    KernelParameters kp;
+    TimeSteppingParameters tp;
+    ParticleSystem<2> s(dx, kp, tp, Vec<2>(0, 0));
+    SoilParameters sp;
+    sp.porosity = 0.4;
+    WaterParameters wp;
+    MixtureParameters mp;
+    mp.min_water_completeness = bound;
+    s.soil_model = std::make_unique<SoilModel<2>>(sp, s.gravity(), dx);
+    s.water_model = std::make_unique<WaterModel<2>>(wp, s.gravity(), 1.0);
+    s.mixture = std::make_unique<MixtureModel<2>>(mp, sp.grain_density, wp.reference_density, 9.81);
+    s.soil = std::make_unique<SoilPhase<2>>();
+    s.water = std::make_unique<WaterPhase<2>>();
+    std::int64_t id = 0;
+    for (const auto& p : lattice_in_box<2>(Vec<2>(0, 0), Vec<2>(1, 1), dx))
+      s.soil->push_back(p, sp.dry_density() * dx * dx, sp.dry_density(), id++);
+    const Vec<2> xw(1.0 + 0.6 * dx, 0.5);
+    s.water->push_back(xw, 1000 * dx * dx, 1000, id++);
+    s.initialise();
+    double S = 0;
+    for (std::size_t i = 0; i < s.soil->size(); ++i)
+      S += s.soil->m[i] / sp.grain_density * s.kernel().w((s.soil->x[i] - xw).norm());
+    const double omega = dx * dx * s.kernel().w(0.0);
+    INFO("bound " << bound << ": S = " << S << ", Omega = " << omega);
+    REQUIRE(omega < 0.5);
+    REQUIRE(S > 0.05);
+    const double expected = std::clamp(1.0 - S / std::max(omega, bound), mp.min_porosity, 1.0);
+    CHECK(s.water->n[0] == Approx(expected).epsilon(1e-12));
+    (bound > 0 ? n_with : n_without) = s.water->n[0];
+  }
+  // measured: S = 0.104, Omega = 0.330: n = 0.792 with the bound, 0.684 without
+  CHECK(n_with > n_without + 0.05);
 }
