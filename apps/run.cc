@@ -250,6 +250,12 @@ int run_scene(Scene& scene, const RunOptions& options) {
   }
   CsvWriter ts = restart ? CsvWriter::append_after(ts_path, columns, sys->time())
                          : CsvWriter(ts_path, columns);
+  // A fresh run forgets the checkpoints an earlier run left in the same directory (a later
+  // --restart RUN_DIR would otherwise continue the wrong run).
+  if (!restart && fs::is_directory(fs::path(out) / "checkpoints"))
+    for (const auto& e : fs::directory_iterator(fs::path(out) / "checkpoints"))
+      if (e.path().filename().string().rfind("step_", 0) == 0)
+        fs::remove(e.path());
   std::unique_ptr<sph::io::ParticleOutput<2>> particles;
   if (op.particles && sys) {
     particles = std::make_unique<sph::io::ParticleOutput<2>>(out);

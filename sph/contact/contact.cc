@@ -19,6 +19,9 @@ void ContactParameters::declare(ParameterVisitor& v) {
          "Block particle pairs whose line crosses the structure (support-domain truncation)");
   v.flag("reinitialise_density", reinitialise_density,
          "Re-initialise the density of particles next to the structure every step (eq 23)");
+  v.flag("intrinsic_reinitialisation", intrinsic_reinitialisation,
+         "In a mixture, eq 23 averages the pore water's intrinsic density rho/n (true) or its "
+         "apparent density rho (false: mixes the porosities next to the excavated well)");
   v.real("step_factor", step_factor, "-", Range::open_closed(0.0, 1.0),
          "Time step <= factor * d0 / largest surface speed");
 }

@@ -34,7 +34,9 @@ struct ContactParameters {
   double distance = 0.5;              ///< d0 in units of dx [-]
   bool truncate_support = true;       ///< block particle pairs across the structure
   bool reinitialise_density = true;   ///< eq 23 for particles next to the structure, every step
-  double step_factor = 0.25;          ///< dt <= factor d0 / max |v_surface|
+  /// eq 23 on the pore water's intrinsic density (true) or on its apparent density (false)
+  bool intrinsic_reinitialisation = true;
+  double step_factor = 0.25; ///< dt <= factor d0 / max |v_surface|
 
   void declare(ParameterVisitor& v);
 };

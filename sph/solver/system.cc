@@ -91,11 +91,18 @@ void ParticleSystem<dim>::initialise() {
 namespace {
 /// Shepard re-initialisation (eq 23) of the particles flagged near the structure, over their
 /// visible neighbours of the same phase; the half-level density moves by the same amount.
+/// `porosity` (pore water of a mixture; null otherwise): the density is the apparent one,
+/// rho = n rho~, and what is averaged is the intrinsic density rho~ (which sets the pressure):
+/// rho_i = n_i sum_j (m_j / n_j) W_ij / sum_j (m_j / rho_j) W_ij.  (Averaging the apparent
+/// density mixes the porosities: next to the excavated well, pore water at n = 0.4 beside
+/// free water at n = 1 got an intrinsic density of ~1.75 rho0.)  With n = 1 both forms are
+/// eq 23.
 template <int dim, class Phase>
 void reinitialise_near(Phase& p, const CellGrid<dim>& grid, const CellList<dim>& cells,
-                       const WendlandC2<dim>& kernel) {
+                       const WendlandC2<dim>& kernel, const std::vector<double>* porosity) {
   if (p.near.size() != p.size())
     return;
+  const double* n_of = porosity && porosity->size() == p.size() ? porosity->data() : nullptr;
   const Visibility<dim> vis = visibility<dim>(p, p);
   std::vector<double> filtered(p.size(), 0.0);
   const long n = static_cast<long>(p.size());
@@ -110,11 +117,11 @@ void reinitialise_near(Phase& p, const CellGrid<dim>& grid, const CellList<dim>&
                                [&](int jj, const Vec<dim>&, double r2) {
                                  const auto j = static_cast<std::size_t>(jj);
                                  const double w = kernel.w(std::sqrt(r2));
-                                 num += p.m[j] * w;
+                                 num += (n_of ? p.m[j] / n_of[j] : p.m[j]) * w;
                                  den += p.m[j] / p.rho[j] * w;
                                });
     if (den > 0)
-      filtered[i] = num / den;
+      filtered[i] = (n_of ? n_of[i] : 1.0) * num / den;
   }
   for (std::size_t i = 0; i < p.size(); ++i) {
     p.rho_half[i] += filtered[i] - p.rho[i];
@@ -199,9 +206,11 @@ const SystemRates& ParticleSystem<dim>::compute_rates() {
   const auto t0 = Clock::now();
   if (contact && contact->parameters().reinitialise_density) {
     if (water)
-      reinitialise_near(*water, grid_, water_cells_, kernel_);
+      reinitialise_near(*water, grid_, water_cells_, kernel_,
+                        mixture && contact->parameters().intrinsic_reinitialisation ? &water->n
+                                                                                    : nullptr);
     if (soil)
-      reinitialise_near(*soil, grid_, soil_cells_, kernel_);
+      reinitialise_near(*soil, grid_, soil_cells_, kernel_, nullptr);
   }
   if (mixture)
     mixture->update_porosity(*water, walls.get(), *soil, grid_, water_cells_, soil_cells_, kernel_);
