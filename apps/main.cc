@@ -126,22 +126,13 @@ std::string find_scene_type(const Arguments& a, const std::vector<PrmEntry>& ent
 
 /// --restart PATH: a checkpoint file, or a run directory (its newest checkpoint).
 std::string resolve_checkpoint(const std::string& path) {
-  namespace fs = std::filesystem;
-  if (!fs::is_directory(path))
+  if (!std::filesystem::is_directory(path))
     return path; // read_checkpoint_header() says if it is missing
-  const fs::path dir = fs::path(path) / "checkpoints";
-  std::string newest;
-  if (fs::is_directory(dir))
-    for (const auto& e : fs::directory_iterator(dir)) {
-      const std::string name = e.path().filename().string();
-      if (name.rfind("step_", 0) == 0 && e.path().extension() == ".h5" &&
-          e.path().string() > newest)
-        newest = e.path().string();
-    }
-  if (newest.empty())
+  const std::vector<std::string> files = checkpoint_files(path);
+  if (files.empty())
     throw InputError("Restart: run directory '" + path +
                      "' has no checkpoints/step_N.h5 (was Output/checkpoint_interval > 0?).");
-  return newest;
+  return files.back();
 }
 
 /// Declares Scene/type and the scene's own parameters.

@@ -82,14 +82,10 @@ struct StepStats {
     a.put("run.dt_min", dt_min);
     a.put("run.dt_max", dt_max);
     a.put("run.dt_sum", dt_sum);
-    std::string names;
-    std::vector<double> counts;
-    for (const auto& [k, v] : criteria) {
-      names += k + "\n";
-      counts.push_back(static_cast<double>(v));
-    }
-    a.put_text("run.dt_criteria", names);
-    a.put("run.dt_criteria_counts", counts);
+    std::vector<std::pair<std::string, double>> counts;
+    for (const auto& [k, v] : criteria)
+      counts.emplace_back(k, static_cast<double>(v));
+    a.put_named("run.dt_criteria", counts);
   }
   void load(const StateArchive& a) {
     steps = a.count("run.dt_steps");
@@ -97,11 +93,8 @@ struct StepStats {
     dt_max = a.real("run.dt_max");
     dt_sum = a.real("run.dt_sum");
     criteria.clear();
-    std::istringstream names(a.text("run.dt_criteria"));
-    const auto& counts = a.array("run.dt_criteria_counts");
-    std::string name;
-    for (std::size_t k = 0; std::getline(names, name) && k < counts.size(); ++k)
-      criteria[name] = std::lround(counts[k]);
+    for (const auto& [name, count] : a.named("run.dt_criteria"))
+      criteria[name] = std::lround(count);
   }
   Json json() const {
     Json j = Json::object();
@@ -187,20 +180,28 @@ std::string checkpoint_path(const std::string& out, long step) {
   return (fs::path(out) / "checkpoints" / buf).string();
 }
 
-/// Deletes all but the newest `keep` checkpoints of `out` (by step number in the name).
+/// Deletes all but the newest `keep` checkpoints of `out`.
 void prune_checkpoints(const std::string& out, int keep) {
-  std::vector<fs::path> files;
-  for (const auto& e : fs::directory_iterator(fs::path(out) / "checkpoints")) {
-    const std::string name = e.path().filename().string();
-    if (name.rfind("step_", 0) == 0 && e.path().extension() == ".h5")
-      files.push_back(e.path());
-  }
-  std::sort(files.begin(), files.end());
+  const std::vector<std::string> files = checkpoint_files(out);
   for (std::size_t k = 0; k + static_cast<std::size_t>(keep) < files.size(); ++k)
     fs::remove(files[k]);
 }
 
 } // namespace
+
+std::vector<std::string> checkpoint_files(const std::string& run_dir) {
+  std::vector<std::string> files;
+  const fs::path dir = fs::path(run_dir) / "checkpoints";
+  if (!fs::is_directory(dir))
+    return files;
+  for (const auto& e : fs::directory_iterator(dir)) {
+    const std::string name = e.path().filename().string();
+    if (name.rfind("step_", 0) == 0 && e.path().extension() == ".h5")
+      files.push_back(e.path().string());
+  }
+  std::sort(files.begin(), files.end()); // the step numbers are zero-padded
+  return files;
+}
 
 int run_scene(Scene& scene, const RunOptions& options) {
   fs::create_directories(options.output_dir);
@@ -252,10 +253,9 @@ int run_scene(Scene& scene, const RunOptions& options) {
                          : CsvWriter(ts_path, columns);
   // A fresh run forgets the checkpoints an earlier run left in the same directory (a later
   // --restart RUN_DIR would otherwise continue the wrong run).
-  if (!restart && fs::is_directory(fs::path(out) / "checkpoints"))
-    for (const auto& e : fs::directory_iterator(fs::path(out) / "checkpoints"))
-      if (e.path().filename().string().rfind("step_", 0) == 0)
-        fs::remove(e.path());
+  if (!restart)
+    for (const std::string& file : checkpoint_files(out))
+      fs::remove(file);
   std::unique_ptr<sph::io::ParticleOutput<2>> particles;
   if (op.particles && sys) {
     particles = std::make_unique<sph::io::ParticleOutput<2>>(out);

@@ -3,6 +3,7 @@
 /// The run loop shared by every scene: outputs, progress line, summary, plots, benchmark.
 
 #include <string>
+#include <vector>
 
 #include "apps/scene.h"
 
@@ -18,9 +19,13 @@ struct RunOptions {
   std::string restart;         ///< checkpoint to continue from (empty: a fresh run)
 };
 
+/// The checkpoints (checkpoints/step_N.h5) of a run directory, oldest first; empty if none.
+std::vector<std::string> checkpoint_files(const std::string& run_dir);
+
 /// Runs the scene (built already) to its end time, or, with options.restart, continues it from
-/// that checkpoint (the rows and particle outputs after the checkpoint's time are dropped).  Returns the process exit code: 0 done,
-/// 3 stopped as unstable (the message is in summary.json and on stderr).
+/// that checkpoint (the rows and particle outputs after the checkpoint's time are dropped). Returns
+/// the process exit code: 0 done, 3 stopped as unstable (the message is in summary.json and on
+/// stderr).
 int run_scene(Scene& scene, const RunOptions& options);
 
 } // namespace caisson::app

@@ -7,7 +7,9 @@
 
 #include <cmath>
 #include <map>
+#include <sstream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "common/error.h"
@@ -25,6 +27,18 @@ public:
     reals_[name] = {static_cast<double>(value)};
   }
   void put_text(const std::string& name, const std::string& text) { texts_[name] = text; }
+  /// Stores (name, value) pairs under `name` (texts `name`.names, values `name`.values).
+  void put_named(const std::string& name,
+                 const std::vector<std::pair<std::string, double>>& pairs) {
+    std::string names;
+    std::vector<double> values;
+    for (const auto& [key, value] : pairs) {
+      names += key + "\n";
+      values.push_back(value);
+    }
+    put_text(name + ".names", names);
+    put(name + ".values", std::move(values));
+  }
 
   /// Whether an entry `name` exists.
   bool has(const std::string& name) const {
@@ -54,6 +68,17 @@ public:
     if (it == texts_.end())
       throw InputError("Restart: the checkpoint has no text entry '" + name + "'.");
     return it->second;
+  }
+
+  /// The pairs stored by put_named().
+  std::vector<std::pair<std::string, double>> named(const std::string& name) const {
+    std::istringstream names(text(name + ".names"));
+    const auto& values = array(name + ".values");
+    std::vector<std::pair<std::string, double>> pairs;
+    std::string key;
+    for (std::size_t k = 0; std::getline(names, key) && k < values.size(); ++k)
+      pairs.emplace_back(key, values[k]);
+    return pairs;
   }
 
   const std::map<std::string, std::vector<double>>& reals() const { return reals_; }

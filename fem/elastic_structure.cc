@@ -727,9 +727,8 @@ void ElasticStructure<dim>::solve_dynamic(const double dt) {
   mass_matrix_.vmult(tmp, history);
   rhs += traction_rhs_;
   rhs += tmp;
-  const auto factorise = [&]() { factorise_effective(a0); };
   if (!effective_solver_ || std::abs(a0 - factored_a_) > refactor_tolerance_ * factored_a_)
-    factorise();
+    factorise_effective(a0);
   TrilinosWrappers::MPI::Vector x(u_old), r(rhs);
   if (a0 == factored_a_) {
     effective_solver_->solve(x, rhs);
@@ -749,7 +748,7 @@ void ElasticStructure<dim>::solve_dynamic(const double dt) {
       x = x_new;
     }
     if (!converged) {
-      factorise();
+      factorise_effective(a0);
       effective_solver_->solve(x, rhs);
     }
   }

@@ -402,14 +402,7 @@ public:
       a.put(p + "y", r.y);
       a.put(p + "pwp", r.pwp);
       a.put(p + "epwp", r.epwp);
-      std::string names;
-      std::vector<double> values;
-      for (const auto& [name, value] : r.structure_figures) {
-        names += name + "\n";
-        values.push_back(value);
-      }
-      a.put_text(p + "figure_names", names);
-      a.put(p + "figure_values", values);
+      a.put_named(p + "figures", r.structure_figures);
       std::vector<double> sections;
       for (const auto& row : r.sections)
         sections.insert(sections.end(), row.begin(), row.end());
@@ -462,11 +455,7 @@ public:
       r.y = a.array(p + "y");
       r.pwp = a.array(p + "pwp");
       r.epwp = a.array(p + "epwp");
-      std::istringstream names(a.text(p + "figure_names"));
-      const auto& values = a.array(p + "figure_values");
-      std::string name;
-      for (std::size_t j = 0; std::getline(names, name) && j < values.size(); ++j)
-        r.structure_figures.emplace_back(name, values[j]);
+      r.structure_figures = a.named(p + "figures");
       const auto& sections = a.array(p + "sections");
       for (std::size_t j = 0; j + 6 <= sections.size(); j += 6)
         r.sections.push_back({sections[j], sections[j + 1], sections[j + 2], sections[j + 3],
