@@ -49,9 +49,17 @@
 /// The drag is integrated implicitly (Drag::implicit, default): after the kick of the other
 /// forces, the half-level velocities of both phases solve
 ///      (M + dt B^T D B) v = M v*
-/// (backward Euler on the drag, conjugate gradients with a Jacobi preconditioner), so the step is
-/// stable for any k and the steady Darcy balance C r = (other forces) holds exactly whatever dt
-/// is.  The total momentum of the solution is restored to round-off after the solve.
+/// (backward Euler on the drag, preconditioned conjugate gradients), so the step is stable for
+/// any k and the steady Darcy balance C r = (other forces) holds exactly whatever dt is.  The
+/// total momentum of the solution is restored to round-off after the solve.
+/// The preconditioner (default "block"): the operator's stiff part dt B^T D B ~ 2000 M at the
+/// caisson's k = 1e-5 m/s acts on the relative velocity of the phases; its near-null space is the
+/// co-moving motion, which the diagonal (Jacobi) cannot see, so Jacobi-CG needs ~430
+/// iterations.  Block Jacobi over spatial aggregates (both phases' unknowns in cells of 2 x 2
+/// particle spacings, each pore-water particle in the block of the soil particle closest to it,
+/// each block of M + dt B^T D B factorised by Cholesky) holds the co-moving and the relative
+/// motion of every co-located pair exactly: 41 iterations on the same system (1655 -> 109 at
+/// k = 1e-9 m/s; docs/performance.md).
 /// Drag::explicit_ adds the drag to the accelerations instead and limits the step by the
 /// relaxation time min_k m_k / (B^T D B)_kk (criterion "drag"), as the paper's scheme did.
 
@@ -78,9 +86,15 @@ struct MixtureParameters {
   DragIntegration drag = DragIntegration::implicit;
   double solver_tolerance = 1e-10; ///< relative residual of the implicit drag solve
   int max_iterations = 5000;       ///< of the implicit drag solve
-  /// Linear solver of the implicit drag: "cg" (Jacobi-preconditioned conjugate gradients, warm
+  /// Linear solver of the implicit drag: "cg" (preconditioned conjugate gradients, warm
   /// started) or "direct" (sparse LDL^T of M + dt B^T D B, Eigen's SimplicialLDLT, AMD ordering).
   std::string drag_solver = "cg";
+  /// Preconditioner of the CG drag solve: "block" (block Jacobi over spatial aggregates: both
+  /// phases' unknowns in cells of drag_block_size particle spacings, each pore-water particle
+  /// with the soil particle it is closest to, each block's part of M + dt B^T D B factorised
+  /// exactly) or "jacobi" (the diagonal).
+  std::string drag_preconditioner = "block";
+  double drag_block_size = 2.0;        ///< edge of the preconditioner's cells [particle spacings]
   double min_porosity = 0.05;          ///< lower bound of the interpolated water porosity
   double min_water_completeness = 0.5; ///< lower bound of Omega in n = 1 - S / Omega
   double drag_factor = 0.5;            ///< explicit drag: dt <= factor * relaxation time
@@ -92,10 +106,12 @@ struct MixtureParameters {
 
 /// Statistics of the last implicit drag solve.
 struct DragSolveReport {
-  int iterations = 0;           ///< largest over the components
-  double residual = 0.0;        ///< largest final relative residual
-  double relaxation_time = 0.0; ///< min_k m_k / (B^T D B)_kk over both phases [s]
-  std::size_t pairs = 0;        ///< entries of B
+  int iterations = 0;            ///< largest over the components
+  double residual = 0.0;         ///< largest final relative residual
+  double relaxation_time = 0.0;  ///< min_k m_k / (B^T D B)_kk over both phases [s]
+  std::size_t pairs = 0;         ///< entries of B
+  std::size_t blocks = 0;        ///< blocks of the block preconditioner (0: not used)
+  std::size_t largest_block = 0; ///< unknowns in its largest block
 };
 
 template <int dim>
@@ -106,6 +122,9 @@ public:
                double gravity);
 
   const MixtureParameters& parameters() const { return params_; }
+  /// The particle spacing dx (sets the block preconditioner's cells); ParticleSystem::initialise
+  /// calls it.  Throws std::invalid_argument unless dx > 0.
+  void set_particle_spacing(double dx);
 
   /// Porosity of every water particle, interpolated from the soil (walls: unused, kept for
   /// the signature of a later wall treatment).
@@ -143,6 +162,11 @@ private:
   double grain_density_, water_density_, gravity_;
   /// y = B^T D B x over the unknowns (soil velocities, then water velocities).
   void apply_drag(const std::vector<Vec<dim>>& x, std::vector<Vec<dim>>& y) const;
+  /// Groups the unknowns into blocks and factorises each block of M + kick B^T D B.
+  void build_block_preconditioner(const SoilPhase<dim>& soil, const WaterPhase<dim>& water,
+                                  const std::vector<double>& mass, double kick);
+  /// z = P^-1 r with P the block diagonal of M + kick B^T D B.
+  void apply_block_preconditioner(const std::vector<Vec<dim>>& r, std::vector<Vec<dim>>& z) const;
 
   // B row by row: one row per soil particle, then one per wall dummy with soil and water around
   // it (wall_row_[r - n_soil] is its wall index); columns k < n_soil are soil, k >= n_soil water
@@ -157,6 +181,13 @@ private:
   std::vector<int> transposed_row_;       ///< the row of each entry, in column order
   mutable std::vector<Vec<dim>> r_;       ///< scratch: D B x
   std::size_t n_soil_ = 0, n_water_ = 0;
+  // the block preconditioner: the unknowns of block g are block_member_[block_start_[g] ..
+  // block_start_[g + 1]), its Cholesky factor L (row-major, s x s) starts at
+  // factor_[factor_start_[g]]
+  std::vector<int> block_start_, block_member_;
+  std::vector<std::size_t> factor_start_;
+  std::vector<double> factor_;
+  double particle_spacing_ = 0.0;
   DragSolveReport report_;
 };
 

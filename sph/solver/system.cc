@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "common/error.h"
+#include "sph/contact/reinitialisation.h"
 
 namespace caisson::sph {
 
@@ -39,8 +40,10 @@ void ParticleSystem<dim>::initialise() {
   const bool porous = mixture && water && soil;
   if (mixture && !porous)
     throw std::logic_error("ParticleSystem: a mixture needs a water and a soil phase");
-  if (porous)
+  if (porous) {
     water_model->set_pore_diffusion_factor(mixture->parameters().pore_water_diffusion);
+    mixture->set_particle_spacing(dx_);
+  }
   if (water)
     water->resize_fields(porous);
   if (water && !water_model)
@@ -87,48 +90,6 @@ void ParticleSystem<dim>::initialise() {
     throw;
   }
 }
-
-namespace {
-/// Shepard re-initialisation (eq 23) of the particles flagged near the structure, over their
-/// visible neighbours of the same phase; the half-level density moves by the same amount.
-/// `porosity` (pore water of a mixture; null otherwise): the density is the apparent one,
-/// rho = n rho~, and what is averaged is the intrinsic density rho~ (which sets the pressure):
-/// rho_i = n_i sum_j (m_j / n_j) W_ij / sum_j (m_j / rho_j) W_ij.  (Averaging the apparent
-/// density mixes the porosities: next to the excavated well, pore water at n = 0.4 beside
-/// free water at n = 1 got an intrinsic density of ~1.75 rho0.)  With n = 1 both forms are
-/// eq 23.
-template <int dim, class Phase>
-void reinitialise_near(Phase& p, const CellGrid<dim>& grid, const CellList<dim>& cells,
-                       const WendlandC2<dim>& kernel, const std::vector<double>* porosity) {
-  if (p.near.size() != p.size())
-    return;
-  const double* n_of = porosity && porosity->size() == p.size() ? porosity->data() : nullptr;
-  const Visibility<dim> vis = visibility<dim>(p, p);
-  std::vector<double> filtered(p.size(), 0.0);
-  const long n = static_cast<long>(p.size());
-#pragma omp parallel for schedule(static)
-  for (long ii = 0; ii < n; ++ii) {
-    const auto i = static_cast<std::size_t>(ii);
-    filtered[i] = p.rho[i];
-    if (!p.near[i])
-      continue;
-    double num = 0.0, den = 0.0;
-    for_each_visible_neighbour(grid, cells, p.x[i], i, kernel.support2(), vis,
-                               [&](int jj, const Vec<dim>&, double r2) {
-                                 const auto j = static_cast<std::size_t>(jj);
-                                 const double w = kernel.w(std::sqrt(r2));
-                                 num += (n_of ? p.m[j] / n_of[j] : p.m[j]) * w;
-                                 den += p.m[j] / p.rho[j] * w;
-                               });
-    if (den > 0)
-      filtered[i] = (n_of ? n_of[i] : 1.0) * num / den;
-  }
-  for (std::size_t i = 0; i < p.size(); ++i) {
-    p.rho_half[i] += filtered[i] - p.rho[i];
-    p.rho[i] = filtered[i];
-  }
-}
-} // namespace
 
 template <int dim>
 void ParticleSystem<dim>::set_structure_surface(const ContactSurface& surface) {
@@ -206,11 +167,11 @@ const SystemRates& ParticleSystem<dim>::compute_rates() {
   const auto t0 = Clock::now();
   if (contact && contact->parameters().reinitialise_density) {
     if (water)
-      reinitialise_near(*water, grid_, water_cells_, kernel_,
-                        mixture && contact->parameters().intrinsic_reinitialisation ? &water->n
-                                                                                    : nullptr);
+      reinitialise_density_near(
+          *water, grid_, water_cells_, kernel_,
+          mixture && contact->parameters().intrinsic_reinitialisation ? &water->n : nullptr);
     if (soil)
-      reinitialise_near(*soil, grid_, soil_cells_, kernel_, nullptr);
+      reinitialise_density_near(*soil, grid_, soil_cells_, kernel_, nullptr);
   }
   if (mixture)
     mixture->update_porosity(*water, walls.get(), *soil, grid_, water_cells_, soil_cells_, kernel_);

@@ -752,6 +752,29 @@ TEST_CASE("structure parameters: read, factory, and the messages of bad values",
   CHECK(dynamic_cast<RigidStructure*>(rigid.get()) != nullptr);
   CHECK(rigid->surface().vertices[1] == Approx(30)); // top of the inner face
   CHECK_THROWS_AS(make_structure(p, 0.0), std::invalid_argument);
+  // Structure/rigid_segment_length: the outline's segments are no longer than it (0: half the
+  // particle spacing, here 0.1 m); the perimeter does not depend on it.
+  const auto perimeter_and_longest = [](const ContactSurface& c) {
+    double length = 0, longest = 0;
+    for (std::size_t s = 0; s < c.n_segments(); ++s) {
+      const auto a = c.point(s, 0.0), b = c.point(s, 1.0);
+      const double l = std::hypot(b[0] - a[0], b[1] - a[1]);
+      length += l;
+      longest = std::max(longest, l);
+    }
+    return std::pair<double, double>(length, longest);
+  };
+  const auto [length_default, longest_default] = perimeter_and_longest(rigid->surface());
+  CHECK(longest_default <= 0.1 * (1 + 1e-12));
+  CHECK(longest_default > 0.05);
+  p.rigid_segment_length = 0.7;
+  const auto coarse = make_structure(p, 0.2);
+  const auto [length_coarse, longest_coarse] = perimeter_and_longest(coarse->surface());
+  CHECK(longest_coarse <= 0.7 * (1 + 1e-12));
+  CHECK(longest_coarse > 0.35);
+  CHECK(coarse->surface().n_segments() < rigid->surface().n_segments() / 5);
+  CHECK(length_coarse == Approx(length_default).epsilon(1e-12));
+  p.rigid_segment_length = 0.0;
 
   const auto read = [](const std::string& key, const std::string& value) {
     return input_error([&] {

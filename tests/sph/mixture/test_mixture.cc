@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <string>
 
+#include "sph/contact/reinitialisation.h"
 #include "sph/core/lattice.h"
 #include "sph/solver/system.h"
 
@@ -22,8 +23,8 @@ struct Block {
 };
 
 Block make_block(double k, double water_above = 0.0,
-                 DragIntegration drag = DragIntegration::implicit,
-                 const std::string& solver = "cg") {
+                 DragIntegration drag = DragIntegration::implicit, const std::string& solver = "cg",
+                 const std::string& preconditioner = "block") {
   Block b;
   KernelParameters kp;
   TimeSteppingParameters tp;
@@ -38,6 +39,7 @@ Block make_block(double k, double water_above = 0.0,
   mp.hydraulic_conductivity = k;
   mp.drag = drag;
   mp.drag_solver = solver;
+  mp.drag_preconditioner = preconditioner;
   s.soil_model = std::make_unique<SoilModel<2>>(sp, s.gravity(), b.dx);
   s.water_model = std::make_unique<WaterModel<2>>(wp, s.gravity(), 1.0 + water_above);
   s.mixture = std::make_unique<MixtureModel<2>>(mp, sp.grain_density, wp.reference_density, 9.81);
@@ -172,12 +174,17 @@ TEST_CASE("Implicit drag reaches the Darcy balance for any step", "[sph][mixture
 
 TEST_CASE("The CG drag solve agrees with the direct (LDL^T) solve", "[sph][mixture][drag]") {
   // The same random relative velocities and a stiff drag (dt = 1e4 relaxation times): the
-  // matrix-free Jacobi-CG solve (tolerance 1e-10) and the exact sparse LDL^T of the assembled
-  // matrix give the same velocities to ~ the CG tolerance times the condition number.
-  std::vector<Vec<2>> result[2];
-  const char* solvers[2] = {"cg", "direct"};
-  for (int k = 0; k < 2; ++k) {
-    auto b = make_block(1e-6, 0.2, DragIntegration::implicit, solvers[k]);
+  // matrix-free CG solve (tolerance 1e-10) with either preconditioner and the exact sparse
+  // LDL^T of the assembled matrix give the same velocities to ~ the CG tolerance times the
+  // condition number.  The block preconditioner (cells of 2 x 2 particle spacings, both
+  // phases, free water above the soil in cells of its own) needs far fewer iterations than the
+  // diagonal one.
+  std::vector<Vec<2>> result[3];
+  int iterations[3] = {0, 0, 0};
+  const char* solvers[3] = {"cg", "cg", "direct"};
+  const char* preconditioners[3] = {"block", "jacobi", "block"};
+  for (int k = 0; k < 3; ++k) {
+    auto b = make_block(1e-6, 0.2, DragIntegration::implicit, solvers[k], preconditioners[k]);
     auto& s = *b.sys;
     std::uint64_t state = 12345;
     auto rnd = [&]() {
@@ -191,17 +198,31 @@ TEST_CASE("The CG drag solve agrees with the direct (LDL^T) solve", "[sph][mixtu
     s.update_neighbours();
     s.compute_rates();
     s.mixture->solve_drag(*s.soil, *s.water, nullptr, 1e-3);
+    iterations[k] = s.mixture->report().iterations;
+    if (k == 0) {
+      // 20 x 20 soil particles in cells of 2 x 2 with their pore water: 10 x 10 blocks of 8
+      // (the top row's blocks also take the free water whose closest soil particle is theirs:
+      // 12), and the rest of the free water in blocks of its own
+      CHECK(s.mixture->report().blocks > 100);
+      CHECK(s.mixture->report().largest_block <= 12);
+    }
     result[k] = s.soil->v_half;
     result[k].insert(result[k].end(), s.water->v_half.begin(), s.water->v_half.end());
   }
-  REQUIRE(result[0].size() == result[1].size());
-  double diff = 0, scale = 0;
-  for (std::size_t i = 0; i < result[0].size(); ++i) {
-    diff = std::max(diff, (result[0][i] - result[1][i]).norm());
-    scale = std::max(scale, result[1][i].norm());
+  for (int k = 0; k < 2; ++k) {
+    INFO("cg with the " << preconditioners[k] << " preconditioner: " << iterations[k]
+                        << " iterations");
+    REQUIRE(result[k].size() == result[2].size());
+    double diff = 0, scale = 0;
+    for (std::size_t i = 0; i < result[k].size(); ++i) {
+      diff = std::max(diff, (result[k][i] - result[2][i]).norm());
+      scale = std::max(scale, result[2][i].norm());
+    }
+    CHECK(scale > 1e-3);
+    CHECK(diff < 1e-6 * std::max(scale, 1.0));
   }
-  CHECK(scale > 1e-3);
-  CHECK(diff < 1e-6 * std::max(scale, 1.0));
+  // measured: 96 (block) against 620 (jacobi) iterations
+  CHECK(iterations[0] * 3 < iterations[1]);
 }
 
 TEST_CASE("Sparse water next to soil: the porosity bound Omega >= min_water_completeness",
@@ -247,4 +268,59 @@ TEST_CASE("Sparse water next to soil: the porosity bound Omega >= min_water_comp
   }
   // measured: S = 0.104, Omega = 0.330: n = 0.792 with the bound, 0.684 without
   CHECK(n_with > n_without + 0.05);
+}
+
+TEST_CASE("Eq 23 next to a porosity jump averages the intrinsic density of the pore water",
+          "[sph][mixture][contact]") {
+  // Pore water (n = 0.4) under free water (n = 1), every particle flagged near the structure,
+  // intrinsic density rho~ = 1000 (1 + 0.02 (x + y)).  The intrinsic form of eq 23 gives
+  // rho_i = n_i sum_j V_j rho~_j W_ij / sum_j V_j W_ij (V = m / rho), recomputed here by a
+  // brute-force sum over all pairs; the apparent-density form (the paper's eq 23 applied to
+  // rho = n rho~) mixes the porosities: at the jump the pore water's intrinsic density becomes
+  // rho~ <n> / n_i, far above rho~.
+  double worst_apparent = 0;
+  for (const bool intrinsic : {true, false}) {
+    auto b = make_block(1e-4, 0.3);
+    auto& w = *b.sys->water;
+    const auto& kernel = b.sys->kernel();
+    std::vector<double> rho_i(w.size());
+    for (std::size_t a = 0; a < w.size(); ++a) {
+      rho_i[a] = 1000 * (1 + 0.02 * (w.x[a][0] + w.x[a][1]));
+      w.rho[a] = w.n[a] * rho_i[a];
+      w.rho_half[a] = w.rho[a] + 1.0;
+    }
+    w.near.assign(w.size(), 1);
+    std::vector<double> expected(w.size());
+    for (std::size_t a = 0; a < w.size(); ++a) {
+      double num = 0, den = 0;
+      for (std::size_t c = 0; c < w.size(); ++c) {
+        const double r = (w.x[a] - w.x[c]).norm();
+        if (r >= kernel.support())
+          continue;
+        const double vw = w.m[c] / w.rho[c] * kernel.w(r);
+        num += vw * (intrinsic ? rho_i[c] : w.rho[c]);
+        den += vw;
+      }
+      expected[a] = (intrinsic ? w.n[a] : 1.0) * num / den;
+    }
+    const std::vector<double> n = w.n;
+    reinitialise_density_near(w, b.sys->grid(), b.sys->water_cells(), kernel,
+                              intrinsic ? &n : nullptr);
+    double diff = 0, worst = 0;
+    for (std::size_t a = 0; a < w.size(); ++a) {
+      diff = std::max(diff, std::abs(w.rho[a] - expected[a]) / expected[a]);
+      CHECK(w.rho_half[a] == Approx(w.rho[a] + 1.0).epsilon(1e-12));
+      worst = std::max(worst, std::abs(w.rho[a] / n[a] / rho_i[a] - 1.0));
+    }
+    INFO((intrinsic ? "intrinsic" : "apparent")
+         << " form: largest intrinsic density error " << worst);
+    CHECK(diff < 1e-12);
+    if (intrinsic)
+      CHECK(worst < 2e-3); // a linear field's Shepard error at the block's free edges (5.6e-4)
+    else
+      worst_apparent = worst;
+  }
+  // measured: 0.124 (the interpolated porosity changes over a kernel width, so the mixing is
+  // smaller than the ~0.75 next to a sharp jump in the caisson's well)
+  CHECK(worst_apparent > 0.05);
 }
