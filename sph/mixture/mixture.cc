@@ -505,36 +505,139 @@ void MixtureModel<dim>::build_block_preconditioner(const SoilPhase<dim>& soil,
 }
 
 template <int dim>
-void MixtureModel<dim>::apply_block_preconditioner(const std::vector<Vec<dim>>& r,
-                                                   std::vector<Vec<dim>>& z) const {
-  const long nb = static_cast<long>(block_start_.size()) - 1;
+int MixtureModel<dim>::conjugate_gradients(const std::vector<double>& mass, double kick,
+                                           const std::vector<Vec<dim>>& b, std::vector<Vec<dim>>& u,
+                                           double target, double& r_norm) const {
+  // One parallel region for the whole solve; every sum is taken over fixed chunks (of unknowns
+  // or of blocks) and the chunks' partial sums are added in order by one thread, so the result
+  // does not depend on the number of threads.
+  const std::size_t n = u.size(), n_rows = d_.size(), n_blocks = block_start_.size() - 1;
+  constexpr std::size_t unknowns_per_chunk = 256, blocks_per_chunk = 64;
+  const std::size_t col_chunks = (n + unknowns_per_chunk - 1) / unknowns_per_chunk;
+  const std::size_t block_chunks = (n_blocks + blocks_per_chunk - 1) / blocks_per_chunk;
+  std::vector<Vec<dim>> r(n), z(n), p(n), ap(n);
+  r_.resize(n_rows);
+  std::vector<double> part_xap(col_chunks), part_rz(block_chunks), part_rr(block_chunks);
+  const auto sum = [](const std::vector<double>& parts) {
+    double s = 0.0;
+    for (const double v : parts)
+      s += v;
+    return s;
+  };
+  int it = 0;
+  double rz = 0.0, alpha = 0.0, beta = 0.0;
+  bool done = false;
+  const long nr = static_cast<long>(n_rows), ncc = static_cast<long>(col_chunks),
+             nbc = static_cast<long>(block_chunks), nl = static_cast<long>(n);
 #pragma omp parallel
   {
-    std::vector<Vec<dim>> y;
+    std::vector<Vec<dim>> y; // the block solve's scratch
+    // ap = (M + kick B^T D B) x, with the chunks' partial sums of x . ap
+    const auto apply = [&](const std::vector<Vec<dim>>& x) {
 #pragma omp for schedule(static)
-    for (long gg = 0; gg < nb; ++gg) {
-      const auto g = static_cast<std::size_t>(gg);
-      const auto first = static_cast<std::size_t>(block_start_[g]);
-      const auto s = static_cast<std::size_t>(block_start_[g + 1]) - first;
-      const double* l = factor_.data() + factor_start_[g];
-      y.resize(s);
-      // L y = r, then L^T z = y
-      for (std::size_t i = 0; i < s; ++i) {
-        Vec<dim> v = r[static_cast<std::size_t>(block_member_[first + i])];
-        for (std::size_t q = 0; q < i; ++q)
-          v -= l[i * s + q] * y[q];
-        y[i] = v / l[i * s + i];
+      for (long ii = 0; ii < nr; ++ii) {
+        const auto i = static_cast<std::size_t>(ii);
+        Vec<dim> s = Vec<dim>::Zero();
+        for (int q = row_start_[i]; q < row_start_[i + 1]; ++q)
+          s += weight_[static_cast<std::size_t>(q)] *
+               x[static_cast<std::size_t>(col_[static_cast<std::size_t>(q)])];
+        r_[i] = d_[i] * s;
       }
-      for (std::size_t i = s; i-- > 0;) {
-        Vec<dim> v = y[i];
-        for (std::size_t q = i + 1; q < s; ++q)
-          v -= l[q * s + i] * y[q];
-        y[i] = v / l[i * s + i];
+#pragma omp for schedule(static)
+      for (long cc = 0; cc < ncc; ++cc) {
+        const auto c = static_cast<std::size_t>(cc);
+        double part = 0.0;
+        const std::size_t end = std::min(n, (c + 1) * unknowns_per_chunk);
+        for (std::size_t k = c * unknowns_per_chunk; k < end; ++k) {
+          Vec<dim> s = Vec<dim>::Zero();
+          for (int e = col_start_[k]; e < col_start_[k + 1]; ++e)
+            s += transposed_weight_[static_cast<std::size_t>(e)] *
+                 r_[static_cast<std::size_t>(transposed_row_[static_cast<std::size_t>(e)])];
+          ap[k] = mass[k] * x[k] + kick * s;
+          part += x[k].dot(ap[k]);
+        }
+        part_xap[c] = part;
       }
-      for (std::size_t i = 0; i < s; ++i)
-        z[static_cast<std::size_t>(block_member_[first + i])] = y[i];
+    };
+    // For every block: u += alpha p and r -= alpha ap (step > 0) or r = b - ap (first),
+    // z = P^-1 r on the block, and the chunks' partial sums of r . z and r . r.
+    const auto update_and_precondition = [&](bool first) {
+#pragma omp for schedule(static)
+      for (long cc = 0; cc < nbc; ++cc) {
+        const auto c = static_cast<std::size_t>(cc);
+        double prz = 0.0, prr = 0.0;
+        const std::size_t end = std::min(n_blocks, (c + 1) * blocks_per_chunk);
+        for (std::size_t g = c * blocks_per_chunk; g < end; ++g) {
+          const auto begin = static_cast<std::size_t>(block_start_[g]);
+          const auto s = static_cast<std::size_t>(block_start_[g + 1]) - begin;
+          const double* l = factor_.data() + factor_start_[g];
+          y.resize(s);
+          for (std::size_t i = 0; i < s; ++i) {
+            const auto k = static_cast<std::size_t>(block_member_[begin + i]);
+            if (first) {
+              r[k] = b[k] - ap[k];
+            } else {
+              u[k] += alpha * p[k];
+              r[k] -= alpha * ap[k];
+            }
+          }
+          // L y = r, then L^T z = y
+          for (std::size_t i = 0; i < s; ++i) {
+            Vec<dim> v = r[static_cast<std::size_t>(block_member_[begin + i])];
+            for (std::size_t q = 0; q < i; ++q)
+              v -= l[i * s + q] * y[q];
+            y[i] = v / l[i * s + i];
+          }
+          for (std::size_t i = s; i-- > 0;) {
+            Vec<dim> v = y[i];
+            for (std::size_t q = i + 1; q < s; ++q)
+              v -= l[q * s + i] * y[q];
+            y[i] = v / l[i * s + i];
+          }
+          for (std::size_t i = 0; i < s; ++i) {
+            const auto k = static_cast<std::size_t>(block_member_[begin + i]);
+            z[k] = y[i];
+            prz += r[k].dot(y[i]);
+            prr += r[k].squaredNorm();
+          }
+        }
+        part_rz[c] = prz;
+        part_rr[c] = prr;
+      }
+    };
+    apply(u);
+    update_and_precondition(true);
+#pragma omp for schedule(static)
+    for (long kk = 0; kk < nl; ++kk)
+      p[static_cast<std::size_t>(kk)] = z[static_cast<std::size_t>(kk)];
+#pragma omp single
+    {
+      rz = sum(part_rz);
+      r_norm = std::sqrt(sum(part_rr));
+      done = !(r_norm > target) || it >= params_.max_iterations;
+    }
+    while (!done) {
+      apply(p);
+#pragma omp single
+      alpha = rz / sum(part_xap);
+      update_and_precondition(false);
+#pragma omp single
+      {
+        const double rz_new = sum(part_rz);
+        beta = rz_new / rz;
+        rz = rz_new;
+        r_norm = std::sqrt(sum(part_rr));
+        ++it;
+        done = !(r_norm > target) || it >= params_.max_iterations;
+      }
+#pragma omp for schedule(static)
+      for (long kk = 0; kk < nl; ++kk) {
+        const auto k = static_cast<std::size_t>(kk);
+        p[k] = z[k] + beta * p[k];
+      }
     }
   }
+  return it;
 }
 
 template <int dim>
@@ -545,7 +648,7 @@ void MixtureModel<dim>::solve_drag(SoilPhase<dim>& soil, WaterPhase<dim>& water,
   const std::size_t ns = soil.size(), nw = water.size(), n = ns + nw;
   const long nl = static_cast<long>(n);
   std::vector<double> mass(n), inv_diag(n);
-  std::vector<Vec<dim>> b(n), u(n), r(n), z(n), p(n), ap(n), start(n);
+  std::vector<Vec<dim>> b(n), u(n), start(n);
   for (std::size_t i = 0; i < ns; ++i) {
     mass[i] = soil.m[i];
     start[i] = soil.v_half[i];
@@ -620,49 +723,30 @@ void MixtureModel<dim>::solve_drag(SoilPhase<dim>& soil, WaterPhase<dim>& water,
       }
       it = 1;
     }
+    std::vector<Vec<dim>> r(n), ap(n);
     apply(u, ap);
     for (std::size_t k = 0; k < n; ++k)
       r[k] = b[k] - ap[k];
     r_norm = std::sqrt(dot(r, r));
   } else {
-    const bool block = params_.drag_preconditioner == "block";
-    if (block)
+    if (params_.drag_preconditioner == "block") {
       build_block_preconditioner(soil, water, mass, kick);
-    else
-      report_.blocks = report_.largest_block = 0;
-    const auto precondition = [&]() {
-      if (block) {
-        apply_block_preconditioner(r, z);
-        return;
-      }
-      for (std::size_t k = 0; k < n; ++k)
-        z[k] = inv_diag[k] * r[k];
-    };
-    apply(u, ap);
-    for (std::size_t k = 0; k < n; ++k)
-      r[k] = b[k] - ap[k];
-    precondition();
-    for (std::size_t k = 0; k < n; ++k)
-      p[k] = z[k];
-    double rz = dot(r, z);
-    r_norm = std::sqrt(dot(r, r));
-    const double target = params_.solver_tolerance * b_norm;
-    while (r_norm > target && it < params_.max_iterations) {
-      apply(p, ap);
-      const double alpha = rz / dot(p, ap);
+    } else {
+      // the diagonal as blocks of one unknown
+      block_start_.resize(n + 1);
+      block_member_.resize(n);
+      factor_start_.resize(n + 1);
+      factor_.resize(n);
+      for (std::size_t k = 0; k <= n; ++k)
+        block_start_[k] = static_cast<int>(factor_start_[k] = k);
       for (std::size_t k = 0; k < n; ++k) {
-        u[k] += alpha * p[k];
-        r[k] -= alpha * ap[k];
+        block_member_[k] = static_cast<int>(k);
+        factor_[k] = std::sqrt(1.0 / inv_diag[k]);
       }
-      precondition();
-      const double rz_new = dot(r, z);
-      const double beta = rz_new / rz;
-      rz = rz_new;
-      for (std::size_t k = 0; k < n; ++k)
-        p[k] = z[k] + beta * p[k];
-      r_norm = std::sqrt(dot(r, r));
-      ++it;
+      report_.blocks = report_.largest_block = 0;
     }
+    const double target = params_.solver_tolerance * b_norm;
+    it = conjugate_gradients(mass, kick, b, u, target, r_norm);
     if (r_norm > target)
       throw InstabilityError(
           "Unstable: the implicit drag solve did not converge in " + std::to_string(it) +

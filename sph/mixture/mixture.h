@@ -165,8 +165,11 @@ private:
   /// Groups the unknowns into blocks and factorises each block of M + kick B^T D B.
   void build_block_preconditioner(const SoilPhase<dim>& soil, const WaterPhase<dim>& water,
                                   const std::vector<double>& mass, double kick);
-  /// z = P^-1 r with P the block diagonal of M + kick B^T D B.
-  void apply_block_preconditioner(const std::vector<Vec<dim>>& r, std::vector<Vec<dim>>& z) const;
+  /// Preconditioned CG on (M + kick B^T D B) u = b from the given u, with the blocks of
+  /// block_start_ / factor_; returns the iterations, r_norm the final residual norm.
+  int conjugate_gradients(const std::vector<double>& mass, double kick,
+                          const std::vector<Vec<dim>>& b, std::vector<Vec<dim>>& u, double target,
+                          double& r_norm) const;
 
   // B row by row: one row per soil particle, then one per wall dummy with soil and water around
   // it (wall_row_[r - n_soil] is its wall index); columns k < n_soil are soil, k >= n_soil water
