@@ -51,17 +51,6 @@ struct FemStructure::Impl {
   long n_outputs = 0;
   CsvWriter sections_csv;
   std::string sections_path;
-
-  /// Tractions of the current contact load into step_tractions.
-  void map_current_load() {
-    const std::size_t n = 2 * elastic->interface_quadrature().size();
-    if (reference_points.empty()) {
-      step_tractions.assign(n, 0.0);
-      return;
-    }
-    force_mapping->build(reference_points);
-    force_mapping->apply(frame_forces, step_tractions);
-  }
 };
 
 FemStructure::FemStructure(const FemStructureParameters& parameters,
@@ -167,7 +156,7 @@ void FemStructure::advance(const double t, const double dt) {
   const bool solve_now = d.n_calls % d.parameters.solve_every == 0;
   ++d.n_calls;
   if (d.parameters.average_loads || solve_now) {
-    d.map_current_load();
+    d.force_mapping->map_into(d.reference_points, d.frame_forces, d.step_tractions);
     d.load.add(d.step_tractions);
   }
   if (solve_now) {

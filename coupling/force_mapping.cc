@@ -548,6 +548,16 @@ std::vector<double> ForceMapping::map(const std::vector<double>& points,
   return tractions;
 }
 
+void ForceMapping::map_into(const std::vector<double>& points, const std::vector<double>& forces,
+                            std::vector<double>& tractions) {
+  if (points.empty()) {
+    tractions.assign(2 * quadrature_.size(), 0.0);
+    return;
+  }
+  build(points);
+  apply(forces, tractions);
+}
+
 std::vector<int> ForceMapping::support(std::size_t k) const {
   if (k >= n_forces())
     throw std::invalid_argument("ForceMapping::support: force " + std::to_string(k) +

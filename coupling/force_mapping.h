@@ -131,6 +131,10 @@ public:
 
   /// build(points) followed by apply(forces).
   std::vector<double> map(const std::vector<double>& points, const std::vector<double>& forces);
+  /// The same into `tractions`, reusing the storage; no contact points: zero tractions (the
+  /// operator of the last build() is kept).
+  void map_into(const std::vector<double>& points, const std::vector<double>& forces,
+                std::vector<double>& tractions);
 
   /// The number of contact points of the last build().
   std::size_t n_forces() const { return offsets_.size() - 1; }

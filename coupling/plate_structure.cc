@@ -132,16 +132,6 @@ struct PlateStructure::Impl {
   double at_mid(const std::vector<double>& v) const {
     return (1.0 - mid_weight) * v[2 * mid_a + 1] + mid_weight * v[2 * mid_b + 1];
   }
-
-  void map_current_load() {
-    const std::size_t n = 2 * elastic->interface_quadrature().size();
-    if (reference_points.empty()) {
-      step_tractions.assign(n, 0.0);
-      return;
-    }
-    force_mapping->build(reference_points);
-    force_mapping->apply(forces, step_tractions);
-  }
 };
 
 PlateStructure::PlateStructure(const PlateParameters& parameters, const double particle_spacing,
@@ -276,7 +266,7 @@ void PlateStructure::advance(const double t, const double dt) {
     return;
   }
   const auto t0 = std::chrono::steady_clock::now();
-  d.map_current_load();
+  d.force_mapping->map_into(d.reference_points, d.forces, d.step_tractions);
   d.load.add(d.step_tractions);
   if (solve_now) {
     d.load.take_mean(d.tractions);
