@@ -58,9 +58,10 @@ void DruckerPragerParameters::declare(ParameterVisitor& v) {
   v.real("friction_angle", friction_angle, "deg", Range::closed_open(0.0, 90.0),
          "Mohr-Coulomb friction angle phi; gives the Drucker-Prager alpha_phi through "
          "Soil/matching (0: von Mises cylinder, needs a cohesion)");
-  v.real("dilatancy_angle", dilatancy_angle, "deg", Range::closed_open(0.0, 90.0),
-         "dilatancy angle psi of the plastic potential, at most Soil/friction_angle (0: no "
-         "plastic volume change; equal to phi: associated flow)");
+  v.real("dilatancy_angle", dilatancy_angle, "deg", Range::open(-90.0, 90.0),
+         "dilatancy angle psi of the plastic potential, in [-phi, phi] (Soil/friction_angle; 0: "
+         "no plastic volume change; equal to phi: associated flow; negative: plastic "
+         "contraction under shear, a contractive soil)");
   v.real("cohesion", cohesion, "Pa", Range::non_negative(),
          "Mohr-Coulomb cohesion c (effective stress); gives the Drucker-Prager k_c through "
          "Soil/matching");
@@ -84,9 +85,24 @@ void DruckerPragerParameters::check() const {
   RangeChecker checker("Soil");
   copy.declare(checker);
 
-  if (dilatancy_angle > friction_angle)
-    throw_out_of_range("Soil/dilatancy_angle", dilatancy_angle, Range::closed(0.0, friction_angle),
-                       "deg", "must not exceed Soil/friction_angle");
+  if (dilatancy_angle > friction_angle || dilatancy_angle < -friction_angle)
+    throw_out_of_range("Soil/dilatancy_angle", dilatancy_angle,
+                       Range::closed(-friction_angle, friction_angle), "deg",
+                       "must lie within +-Soil/friction_angle");
+  if (dilatancy_angle < 0) {
+    // the plastic multiplier's denominator G + 9 K alpha_phi alpha_psi must stay positive
+    const double k = youngs_modulus / (3.0 * (1.0 - 2.0 * poisson_ratio));
+    const double g = youngs_modulus / (2.0 * (1.0 + poisson_ratio));
+    const double denominator = g + 9.0 * k * drucker_prager_alpha(friction_angle, matching) *
+                                       drucker_prager_alpha(dilatancy_angle, matching);
+    if (!(denominator > 0.05 * g))
+      throw_out_of_range(
+          "Soil/dilatancy_angle", dilatancy_angle, Range::closed(-friction_angle, friction_angle),
+          "deg",
+          "this contraction with Soil/poisson_ratio = " + format_real(poisson_ratio) +
+              " makes the plastic flow unstable (G + 9 K alpha_phi alpha_psi <= "
+              "0.05 G); use a smaller |psi|");
+  }
   if (friction_angle == 0.0 && cohesion == 0.0)
     throw_out_of_range("Soil/cohesion", cohesion, Range::positive(), "Pa",
                        "a soil with Soil/friction_angle = 0 has no strength without cohesion");

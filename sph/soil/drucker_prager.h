@@ -95,7 +95,7 @@ struct DruckerPragerParameters {
   double youngs_modulus = 45e6;               ///< Young's modulus E [Pa], (0, inf).
   double poisson_ratio = 0.3;                 ///< Poisson's ratio nu [-], (-1, 0.5).
   double friction_angle = 36.2;               ///< Friction angle phi [deg], [0, 90).
-  double dilatancy_angle = 0.0;               ///< Dilatancy angle psi [deg], [0, phi].
+  double dilatancy_angle = 0.0;               ///< Dilatancy angle psi [deg], [-phi, phi].
   double cohesion = 0.0;                      ///< Cohesion c [Pa], [0, inf); > 0 when phi = 0.
   Matching matching = Matching::plane_strain; ///< Fit of the cone to Mohr–Coulomb.
 

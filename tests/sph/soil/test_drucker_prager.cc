@@ -190,8 +190,9 @@ TEST_CASE("DruckerPrager plastic oedometric loading of a cohesionless soil",
   // (alpha_phi = 0.111), so the soil yields at once and stays on the cone.  With
   // sigma_xx = sigma_zz = K sigma_yy on the cone  (1 - K)/sqrt(3) = alpha (1 + 2K):
   //   K = (1 - sqrt(3) alpha) / (1 + 2 sqrt(3) alpha),
-  // the same for any dilatancy (the flow rule changes the strains, not the surface).
-  const double psi = GENERATE(0.0, 10.0, 19.8);
+  // the same for any dilatancy (the flow rule changes the strains, not the surface; psi < 0:
+  // plastic contraction, the flow rule's volumetric part negative).
+  const double psi = GENERATE(-10.0, 0.0, 10.0, 19.8);
   const DruckerPrager m(params(19.8, psi, 0.0, 0.84e6, 0.3));
   const double a = m.alpha_phi();
   const double k_theory = (1.0 - std::sqrt(3.0) * a) / (1.0 + 2.0 * std::sqrt(3.0) * a);
@@ -610,9 +611,9 @@ TEST_CASE("DruckerPrager rejects every bad parameter with a clear message",
     CHECK_THROWS_WITH(read({{"Soil/friction_angle", "-0.5"}}),
                       "Parameter 'Soil/friction_angle' = -0.5 is out of the allowed range "
                       "[0, 90) [deg].");
-    CHECK_THROWS_WITH(read({{"Soil/dilatancy_angle", "-1"}}),
-                      "Parameter 'Soil/dilatancy_angle' = -1 is out of the allowed range "
-                      "[0, 90) [deg].");
+    CHECK_THROWS_WITH(read({{"Soil/dilatancy_angle", "-90"}}),
+                      "Parameter 'Soil/dilatancy_angle' = -90 is out of the allowed range "
+                      "(-90, 90) [deg].");
     CHECK_THROWS_WITH(read({{"Soil/cohesion", "-1"}}),
                       "Parameter 'Soil/cohesion' = -1 is out of the allowed range "
                       "[0, inf) [Pa].");
@@ -626,8 +627,21 @@ TEST_CASE("DruckerPrager rejects every bad parameter with a clear message",
   SECTION("cross-parameter checks after reading") {
     const auto p = read({{"Soil/friction_angle", "30"}, {"Soil/dilatancy_angle", "40"}});
     CHECK_THROWS_WITH(p.check(), "Parameter 'Soil/dilatancy_angle' = 40 is out of the allowed "
-                                 "range [0, 30] [deg] (must not exceed Soil/friction_angle).");
+                                 "range [-30, 30] [deg] (must lie within +-Soil/friction_angle).");
     CHECK_THROWS_AS(DruckerPrager(p), InputError);
+    CHECK_THROWS_WITH(
+        read({{"Soil/friction_angle", "30"}, {"Soil/dilatancy_angle", "-35"}}).check(),
+        "Parameter 'Soil/dilatancy_angle' = -35 is out of the allowed range [-30, 30] [deg] "
+        "(must lie within +-Soil/friction_angle).");
+    // a contractive flow that the elastic law cannot carry: nu = 0.45 (K = 9.7 G), psi = -30:
+    // G + 9 K alpha_phi alpha_psi = -1.2 G
+    CHECK_THROWS_WITH(read({{"Soil/friction_angle", "30"},
+                            {"Soil/dilatancy_angle", "-30"},
+                            {"Soil/poisson_ratio", "0.45"}})
+                          .check(),
+                      Catch::Contains("makes the plastic flow unstable"));
+    CHECK_NOTHROW(
+        DruckerPrager(read({{"Soil/friction_angle", "30"}, {"Soil/dilatancy_angle", "-30"}})));
     const auto q = read({{"Soil/friction_angle", "0"}, {"Soil/cohesion", "0"}});
     CHECK_THROWS_WITH(DruckerPrager(q),
                       "Parameter 'Soil/cohesion' = 0 is out of the allowed range (0, inf) [Pa] "
