@@ -323,21 +323,13 @@ void MixtureModel<dim>::apply_drag(const std::vector<Vec<dim>>& x, std::vector<V
 #pragma omp for schedule(static)
     for (long ii = 0; ii < nr; ++ii) {
       const auto i = static_cast<std::size_t>(ii);
-      Vec<dim> s = Vec<dim>::Zero();
-      for (int q = row_start_[i]; q < row_start_[i + 1]; ++q)
-        s += weight_[static_cast<std::size_t>(q)] *
-             x[static_cast<std::size_t>(col_[static_cast<std::size_t>(q)])];
-      r_[i] = d_[i] * s;
+      r_[i] = drag_row(i, x);
     }
     const long n = static_cast<long>(n_soil_ + n_water_);
 #pragma omp for schedule(static)
     for (long kk = 0; kk < n; ++kk) {
       const auto k = static_cast<std::size_t>(kk);
-      Vec<dim> s = Vec<dim>::Zero();
-      for (int e = col_start_[k]; e < col_start_[k + 1]; ++e)
-        s += transposed_weight_[static_cast<std::size_t>(e)] *
-             r_[static_cast<std::size_t>(transposed_row_[static_cast<std::size_t>(e)])];
-      y[k] = s;
+      y[k] = transposed_column(k);
     }
   }
 }
@@ -537,11 +529,7 @@ int MixtureModel<dim>::conjugate_gradients(const std::vector<double>& mass, doub
 #pragma omp for schedule(static)
       for (long ii = 0; ii < nr; ++ii) {
         const auto i = static_cast<std::size_t>(ii);
-        Vec<dim> s = Vec<dim>::Zero();
-        for (int q = row_start_[i]; q < row_start_[i + 1]; ++q)
-          s += weight_[static_cast<std::size_t>(q)] *
-               x[static_cast<std::size_t>(col_[static_cast<std::size_t>(q)])];
-        r_[i] = d_[i] * s;
+        r_[i] = drag_row(i, x);
       }
 #pragma omp for schedule(static)
       for (long cc = 0; cc < ncc; ++cc) {
@@ -549,11 +537,7 @@ int MixtureModel<dim>::conjugate_gradients(const std::vector<double>& mass, doub
         double part = 0.0;
         const std::size_t end = std::min(n, (c + 1) * unknowns_per_chunk);
         for (std::size_t k = c * unknowns_per_chunk; k < end; ++k) {
-          Vec<dim> s = Vec<dim>::Zero();
-          for (int e = col_start_[k]; e < col_start_[k + 1]; ++e)
-            s += transposed_weight_[static_cast<std::size_t>(e)] *
-                 r_[static_cast<std::size_t>(transposed_row_[static_cast<std::size_t>(e)])];
-          ap[k] = mass[k] * x[k] + kick * s;
+          ap[k] = mass[k] * x[k] + kick * transposed_column(k);
           part += x[k].dot(ap[k]);
         }
         part_xap[c] = part;

@@ -162,6 +162,22 @@ private:
   double grain_density_, water_density_, gravity_;
   /// y = B^T D B x over the unknowns (soil velocities, then water velocities).
   void apply_drag(const std::vector<Vec<dim>>& x, std::vector<Vec<dim>>& y) const;
+  /// Row i of D B x.
+  Vec<dim> drag_row(std::size_t i, const std::vector<Vec<dim>>& x) const {
+    Vec<dim> s = Vec<dim>::Zero();
+    for (int q = row_start_[i]; q < row_start_[i + 1]; ++q)
+      s += weight_[static_cast<std::size_t>(q)] *
+           x[static_cast<std::size_t>(col_[static_cast<std::size_t>(q)])];
+    return d_[i] * s;
+  }
+  /// Entry k of B^T r_ (r_ = D B x of the same apply).
+  Vec<dim> transposed_column(std::size_t k) const {
+    Vec<dim> s = Vec<dim>::Zero();
+    for (int e = col_start_[k]; e < col_start_[k + 1]; ++e)
+      s += transposed_weight_[static_cast<std::size_t>(e)] *
+           r_[static_cast<std::size_t>(transposed_row_[static_cast<std::size_t>(e)])];
+    return s;
+  }
   /// Groups the unknowns into blocks and factorises each block of M + kick B^T D B.
   void build_block_preconditioner(const SoilPhase<dim>& soil, const WaterPhase<dim>& water,
                                   const std::vector<double>& mass, double kick);
