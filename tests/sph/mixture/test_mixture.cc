@@ -324,3 +324,15 @@ TEST_CASE("Eq 23 next to a porosity jump averages the intrinsic density of the p
   // smaller than the ~0.75 next to a sharp jump in the caisson's well)
   CHECK(worst_apparent > 0.05);
 }
+
+TEST_CASE("The drag solver's parameters are checked before any work",
+          "[sph][mixture][parameters]") {
+  MixtureParameters p;
+  p.drag_block_size = 10.0;
+  CHECK_THROWS_AS(MixtureModel<2>(p, 2650, 1000, 9.81), InputError);
+  CHECK_THROWS_WITH(MixtureModel<2>(p, 2650, 1000, 9.81),
+                    Catch::Contains("Mixture/drag_block_size") && Catch::Contains("[0.5, 4]"));
+  p.drag_block_size = 2.0;
+  MixtureModel<2> m(p, 2650, 1000, 9.81);
+  CHECK_THROWS_AS(m.set_particle_spacing(0.0), std::invalid_argument);
+}
