@@ -631,7 +631,7 @@ void MixtureModel<dim>::solve_drag(SoilPhase<dim>& soil, WaterPhase<dim>& water,
     return;
   const std::size_t ns = soil.size(), nw = water.size(), n = ns + nw;
   const long nl = static_cast<long>(n);
-  std::vector<double> mass(n), inv_diag(n);
+  std::vector<double> mass(n);
   std::vector<Vec<dim>> b(n), u(n), start(n);
   for (std::size_t i = 0; i < ns; ++i) {
     mass[i] = soil.m[i];
@@ -647,7 +647,6 @@ void MixtureModel<dim>::solve_drag(SoilPhase<dim>& soil, WaterPhase<dim>& water,
   Vec<dim> momentum = Vec<dim>::Zero();
   double total_mass = 0.0;
   for (std::size_t k = 0; k < n; ++k) {
-    inv_diag[k] = 1.0 / (mass[k] + kick * diag_[k]);
     b[k] = mass[k] * start[k];
     momentum += b[k];
     total_mass += mass[k];
@@ -725,7 +724,7 @@ void MixtureModel<dim>::solve_drag(SoilPhase<dim>& soil, WaterPhase<dim>& water,
         block_start_[k] = static_cast<int>(factor_start_[k] = k);
       for (std::size_t k = 0; k < n; ++k) {
         block_member_[k] = static_cast<int>(k);
-        factor_[k] = std::sqrt(1.0 / inv_diag[k]);
+        factor_[k] = std::sqrt(mass[k] + kick * diag_[k]);
       }
       report_.blocks = report_.largest_block = 0;
     }

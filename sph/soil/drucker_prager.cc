@@ -91,9 +91,9 @@ void DruckerPragerParameters::check() const {
                        "must lie within +-Soil/friction_angle");
   if (dilatancy_angle < 0) {
     // the plastic multiplier's denominator G + 9 K alpha_phi alpha_psi must stay positive
-    const double k = youngs_modulus / (3.0 * (1.0 - 2.0 * poisson_ratio));
-    const double g = youngs_modulus / (2.0 * (1.0 + poisson_ratio));
-    const double denominator = g + 9.0 * k * drucker_prager_alpha(friction_angle, matching) *
+    const double g = shear_modulus();
+    const double denominator = g + 9.0 * bulk_modulus() *
+                                       drucker_prager_alpha(friction_angle, matching) *
                                        drucker_prager_alpha(dilatancy_angle, matching);
     if (!(denominator > 0.05 * g))
       throw_out_of_range(
@@ -144,10 +144,8 @@ double drucker_prager_k_c(double cohesion, double friction_angle_deg,
 DruckerPrager::DruckerPrager(const DruckerPragerParameters& p)
     : p_(p) {
   p_.check();
-  const double e = p_.youngs_modulus;
-  const double nu = p_.poisson_ratio;
-  bulk_ = e / (3.0 * (1.0 - 2.0 * nu));
-  shear_ = e / (2.0 * (1.0 + nu));
+  bulk_ = p_.bulk_modulus();
+  shear_ = p_.shear_modulus();
   alpha_phi_ = drucker_prager_alpha(p_.friction_angle, p_.matching);
   alpha_psi_ = drucker_prager_alpha(p_.dilatancy_angle, p_.matching);
   k_c_ = drucker_prager_k_c(p_.cohesion, p_.friction_angle, p_.matching);

@@ -102,8 +102,14 @@ struct DruckerPragerParameters {
   /// Declares (or reads, depending on the visitor) every entry; the caller enters the section.
   void declare(ParameterVisitor& v);
   /// Re-checks every range (the struct may be filled in code) and the cross-parameter rules
-  /// (psi <= phi; c > 0 when phi = 0); throws InputError naming the key as "Soil/<key>".
+  /// (|psi| <= phi, a contraction the elastic law can carry; c > 0 when phi = 0); throws
+  /// InputError naming the key as "Soil/<key>".
   void check() const;
+
+  /// Bulk modulus K = E / (3 (1 - 2 nu)) [Pa].
+  double bulk_modulus() const { return youngs_modulus / (3.0 * (1.0 - 2.0 * poisson_ratio)); }
+  /// Shear modulus G = E / (2 (1 + nu)) [Pa].
+  double shear_modulus() const { return youngs_modulus / (2.0 * (1.0 + poisson_ratio)); }
 };
 
 /// alpha of the Drucker–Prager cone for a Mohr–Coulomb angle [deg] (alpha_phi from phi,
