@@ -9,6 +9,7 @@
 #include <Eigen/SparseCore>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <limits>
@@ -135,11 +136,13 @@ void MixtureModel<dim>::compute_pore_pressure(
   const double inv_rho_s = 1.0 / grain_density_;
   const double drag_coefficient = water_density_ * gravity_ / params_.hydraulic_conductivity;
   const int n_threads = omp_get_max_threads();
-  struct Entry {
-    int col;
-    double weight;
-  };
-  std::vector<std::vector<Entry>> buffers(static_cast<std::size_t>(n_threads));
+  using Entry = DragEntry;
+  // the threads' row buffers are kept between steps (their growth by reallocation cost ~3% of
+  // the caisson step)
+  auto& buffers = row_buffers_;
+  buffers.resize(static_cast<std::size_t>(n_threads));
+  for (auto& buffer : buffers)
+    buffer.clear();
   std::vector<int> counts(ns, 0);
   d_.assign(ns, 0.0);
 
@@ -147,6 +150,7 @@ void MixtureModel<dim>::compute_pore_pressure(
   {
     auto& buffer = buffers[static_cast<std::size_t>(omp_get_thread_num())];
     std::vector<Entry> row;
+    row.reserve(128);
 #pragma omp for schedule(static)
     for (long ii = 0; ii < nsl; ++ii) {
       const auto i = static_cast<std::size_t>(ii);
@@ -374,17 +378,15 @@ void MixtureModel<dim>::build_block_preconditioner(const SoilPhase<dim>& soil,
   // around keeps its own cell.  (Measured on the mixture block with free water of test_mixture:
   // 96 CG iterations, against 159 with the water in the cells of its own positions.)
   const double inv_edge = 1.0 / (params_.drag_block_size * particle_spacing_);
-  const auto cell_key = [&](const Vec<dim>& x) {
-    std::uint64_t key = 0;
-    for (int d = 0; d < dim; ++d) {
-      const auto c = static_cast<std::int64_t>(std::floor(x[d] * inv_edge)) + (1 << 20);
-      key = (key << 21) | (static_cast<std::uint64_t>(c) & ((1u << 21) - 1));
-    }
-    return key;
+  // integer cell coordinates of every unknown
+  std::vector<std::int64_t> cell(n * dim);
+  const auto set_cell = [&](std::size_t k, const Vec<dim>& x) {
+    for (int d = 0; d < dim; ++d)
+      cell[k * dim + static_cast<std::size_t>(d)] =
+          static_cast<std::int64_t>(std::floor(x[d] * inv_edge));
   };
-  std::vector<std::pair<std::uint64_t, int>> keyed(n);
   for (std::size_t i = 0; i < ns; ++i)
-    keyed[i] = {cell_key(soil.x[i]), static_cast<int>(i)};
+    set_cell(i, soil.x[i]);
   for (std::size_t a = 0; a < nw; ++a) {
     const std::size_t k = ns + a;
     int closest = -1;
@@ -397,18 +399,60 @@ void MixtureModel<dim>::build_block_preconditioner(const SoilPhase<dim>& soil,
         closest = row;
       }
     }
-    keyed[k] = {closest >= 0 ? keyed[static_cast<std::size_t>(closest)].first
-                             : cell_key(water.x[a]),
-                static_cast<int>(k)};
+    if (closest >= 0)
+      std::copy_n(cell.begin() + static_cast<std::ptrdiff_t>(closest) * dim, dim,
+                  cell.begin() + static_cast<std::ptrdiff_t>(k) * dim);
+    else
+      set_cell(k, water.x[a]);
   }
-  std::sort(keyed.begin(), keyed.end());
+  // The unknowns in lexicographic cell order, by index within a cell: a counting sort over the
+  // cells of the bounding box (std::sort of (cell, index) gives the same order and is the
+  // fallback for a sparse box; the sort took ~2% of the caisson step, serially).
+  std::array<std::int64_t, dim> lo, extent;
+  lo.fill(std::numeric_limits<std::int64_t>::max());
+  extent.fill(std::numeric_limits<std::int64_t>::min());
+  for (std::size_t k = 0; k < n; ++k)
+    for (std::size_t d = 0; d < dim; ++d) {
+      lo[d] = std::min(lo[d], cell[k * dim + d]);
+      extent[d] = std::max(extent[d], cell[k * dim + d]);
+    }
+  double boxes = 1.0;
+  for (std::size_t d = 0; d < dim; ++d) {
+    extent[d] = n > 0 ? extent[d] - lo[d] + 1 : 1;
+    boxes *= static_cast<double>(extent[d]);
+  }
+  std::vector<std::uint64_t> key(n);
+  for (std::size_t k = 0; k < n; ++k) {
+    std::uint64_t v = 0;
+    for (std::size_t d = 0; d < dim; ++d)
+      v = v * static_cast<std::uint64_t>(extent[d]) +
+          static_cast<std::uint64_t>(cell[k * dim + d] - lo[d]);
+    key[k] = v;
+  }
   block_member_.resize(n);
-  block_start_.clear();
-  for (std::size_t q = 0; q < n; ++q) {
-    if (q == 0 || keyed[q].first != keyed[q - 1].first)
-      block_start_.push_back(static_cast<int>(q));
-    block_member_[q] = keyed[q].second;
+  if (boxes <= 8.0 * static_cast<double>(n) + 1024.0) {
+    const auto n_boxes = static_cast<std::size_t>(boxes);
+    std::vector<int> start(n_boxes + 1, 0);
+    for (std::size_t k = 0; k < n; ++k)
+      ++start[key[k] + 1];
+    for (std::size_t c = 0; c < n_boxes; ++c)
+      start[c + 1] += start[c];
+    std::vector<int> fill(start.begin(), start.end() - 1);
+    for (std::size_t k = 0; k < n; ++k)
+      block_member_[static_cast<std::size_t>(fill[key[k]]++)] = static_cast<int>(k);
+  } else {
+    std::vector<std::pair<std::uint64_t, int>> keyed(n);
+    for (std::size_t k = 0; k < n; ++k)
+      keyed[k] = {key[k], static_cast<int>(k)};
+    std::sort(keyed.begin(), keyed.end());
+    for (std::size_t q = 0; q < n; ++q)
+      block_member_[q] = keyed[q].second;
   }
+  block_start_.clear();
+  for (std::size_t q = 0; q < n; ++q)
+    if (q == 0 || key[static_cast<std::size_t>(block_member_[q])] !=
+                      key[static_cast<std::size_t>(block_member_[q - 1])])
+      block_start_.push_back(static_cast<int>(q));
   block_start_.push_back(static_cast<int>(n));
   const std::size_t n_blocks = block_start_.size() - 1;
   factor_start_.resize(n_blocks + 1);
@@ -429,7 +473,7 @@ void MixtureModel<dim>::build_block_preconditioner(const SoilPhase<dim>& soil,
     // weight), members in increasing order (the columns are visited in block order)
     std::vector<int> slot(d_.size(), -1), slot_row, fill;
     std::vector<std::pair<std::size_t, double>> bucket;
-    std::vector<double> diag_only;
+    std::vector<double> diag_only, inv;
 #pragma omp for schedule(static)
     for (long gg = 0; gg < nb; ++gg) {
       const auto g = static_cast<std::size_t>(gg);
@@ -490,8 +534,31 @@ void MixtureModel<dim>::build_block_preconditioner(const SoilPhase<dim>& soil,
       if (!ok) {
         std::fill(a, a + s * s, 0.0);
         for (std::size_t p = 0; p < s; ++p)
-          a[p * s + p] = std::sqrt(diag_only[p]);
+          a[p * s + p] = 1.0 / diag_only[p];
+        continue;
       }
+      // The explicit inverse A^-1 = L^-T L^-1: the CG then applies the block as one dense
+      // product (no divisions, no dependent chains; the triangular solves took ~40% of the CG
+      // time).  X = L^-1 (lower) is built in `inv`, then A^-1 = X^T X written over the block,
+      // both triangles.
+      inv.assign(s * s, 0.0);
+      for (std::size_t j = 0; j < s; ++j) {
+        inv[j * s + j] = 1.0 / a[j * s + j];
+        for (std::size_t i = j + 1; i < s; ++i) {
+          double v = 0.0;
+          for (std::size_t q = j; q < i; ++q)
+            v -= a[i * s + q] * inv[q * s + j];
+          inv[i * s + j] = v / a[i * s + i];
+        }
+      }
+      // (A^-1)_pq = sum_{i >= max(p,q)} X_ip X_iq
+      for (std::size_t p = 0; p < s; ++p)
+        for (std::size_t q = 0; q <= p; ++q) {
+          double v = 0.0;
+          for (std::size_t i = p; i < s; ++i)
+            v += inv[i * s + p] * inv[i * s + q];
+          a[p * s + q] = a[q * s + p] = v;
+        }
     }
   }
 }
@@ -504,7 +571,7 @@ int MixtureModel<dim>::conjugate_gradients(const std::vector<double>& mass, doub
   // or of blocks) and the chunks' partial sums are added in order by one thread, so the result
   // does not depend on the number of threads.
   const std::size_t n = u.size(), n_rows = d_.size(), n_blocks = block_start_.size() - 1;
-  constexpr std::size_t unknowns_per_chunk = 256, blocks_per_chunk = 64;
+  constexpr std::size_t unknowns_per_chunk = 128, blocks_per_chunk = 16;
   const std::size_t col_chunks = (n + unknowns_per_chunk - 1) / unknowns_per_chunk;
   const std::size_t block_chunks = (n_blocks + blocks_per_chunk - 1) / blocks_per_chunk;
   std::vector<Vec<dim>> r(n), z(n), p(n), ap(n);
@@ -554,7 +621,7 @@ int MixtureModel<dim>::conjugate_gradients(const std::vector<double>& mass, doub
         for (std::size_t g = c * blocks_per_chunk; g < end; ++g) {
           const auto begin = static_cast<std::size_t>(block_start_[g]);
           const auto s = static_cast<std::size_t>(block_start_[g + 1]) - begin;
-          const double* l = factor_.data() + factor_start_[g];
+          const double* inv = factor_.data() + factor_start_[g];
           y.resize(s);
           for (std::size_t i = 0; i < s; ++i) {
             const auto k = static_cast<std::size_t>(block_member_[begin + i]);
@@ -564,25 +631,24 @@ int MixtureModel<dim>::conjugate_gradients(const std::vector<double>& mass, doub
               u[k] += alpha * p[k];
               r[k] -= alpha * ap[k];
             }
+            y[i] = r[k];
           }
-          // L y = r, then L^T z = y
+          // z = A_g^-1 r on the block (the stored inverse, symmetric)
           for (std::size_t i = 0; i < s; ++i) {
-            Vec<dim> v = r[static_cast<std::size_t>(block_member_[begin + i])];
-            for (std::size_t q = 0; q < i; ++q)
-              v -= l[i * s + q] * y[q];
-            y[i] = v / l[i * s + i];
-          }
-          for (std::size_t i = s; i-- > 0;) {
-            Vec<dim> v = y[i];
-            for (std::size_t q = i + 1; q < s; ++q)
-              v -= l[q * s + i] * y[q];
-            y[i] = v / l[i * s + i];
-          }
-          for (std::size_t i = 0; i < s; ++i) {
+            const double* row = inv + i * s;
+            Vec<dim> v = Vec<dim>::Zero(), v1 = v; // two partial sums (latency, as in drag_row)
+            std::size_t q = 0;
+            for (; q + 1 < s; q += 2) {
+              v += row[q] * y[q];
+              v1 += row[q + 1] * y[q + 1];
+            }
+            if (q < s)
+              v += row[q] * y[q];
+            v += v1;
             const auto k = static_cast<std::size_t>(block_member_[begin + i]);
-            z[k] = y[i];
-            prz += r[k].dot(y[i]);
-            prr += r[k].squaredNorm();
+            z[k] = v;
+            prz += y[i].dot(v);
+            prr += y[i].squaredNorm();
           }
         }
         part_rz[c] = prz;
@@ -724,7 +790,7 @@ void MixtureModel<dim>::solve_drag(SoilPhase<dim>& soil, WaterPhase<dim>& water,
         block_start_[k] = static_cast<int>(factor_start_[k] = k);
       for (std::size_t k = 0; k < n; ++k) {
         block_member_[k] = static_cast<int>(k);
-        factor_[k] = std::sqrt(mass[k] + kick * diag_[k]);
+        factor_[k] = 1.0 / (mass[k] + kick * diag_[k]);
       }
       report_.blocks = report_.largest_block = 0;
     }

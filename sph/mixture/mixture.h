@@ -164,19 +164,39 @@ private:
   void apply_drag(const std::vector<Vec<dim>>& x, std::vector<Vec<dim>>& y) const;
   /// Row i of D B x.
   Vec<dim> drag_row(std::size_t i, const std::vector<Vec<dim>>& x) const {
-    Vec<dim> s = Vec<dim>::Zero();
-    for (int q = row_start_[i]; q < row_start_[i + 1]; ++q)
-      s += weight_[static_cast<std::size_t>(q)] *
-           x[static_cast<std::size_t>(col_[static_cast<std::size_t>(q)])];
-    return d_[i] * s;
+    // four independent partial sums: one accumulator would make every entry wait for the
+    // previous addition (the latency chain, not the memory, bounded these loops)
+    Vec<dim> s0 = Vec<dim>::Zero(), s1 = s0, s2 = s0, s3 = s0;
+    const auto* w = weight_.data();
+    const auto* c = col_.data();
+    int q = row_start_[i];
+    const int end = row_start_[i + 1];
+    for (; q + 3 < end; q += 4) {
+      s0 += w[q] * x[static_cast<std::size_t>(c[q])];
+      s1 += w[q + 1] * x[static_cast<std::size_t>(c[q + 1])];
+      s2 += w[q + 2] * x[static_cast<std::size_t>(c[q + 2])];
+      s3 += w[q + 3] * x[static_cast<std::size_t>(c[q + 3])];
+    }
+    for (; q < end; ++q)
+      s0 += w[q] * x[static_cast<std::size_t>(c[q])];
+    return d_[i] * ((s0 + s1) + (s2 + s3));
   }
   /// Entry k of B^T r_ (r_ = D B x of the same apply).
   Vec<dim> transposed_column(std::size_t k) const {
-    Vec<dim> s = Vec<dim>::Zero();
-    for (int e = col_start_[k]; e < col_start_[k + 1]; ++e)
-      s += transposed_weight_[static_cast<std::size_t>(e)] *
-           r_[static_cast<std::size_t>(transposed_row_[static_cast<std::size_t>(e)])];
-    return s;
+    Vec<dim> s0 = Vec<dim>::Zero(), s1 = s0, s2 = s0, s3 = s0;
+    const auto* w = transposed_weight_.data();
+    const auto* row = transposed_row_.data();
+    int e = col_start_[k];
+    const int end = col_start_[k + 1];
+    for (; e + 3 < end; e += 4) {
+      s0 += w[e] * r_[static_cast<std::size_t>(row[e])];
+      s1 += w[e + 1] * r_[static_cast<std::size_t>(row[e + 1])];
+      s2 += w[e + 2] * r_[static_cast<std::size_t>(row[e + 2])];
+      s3 += w[e + 3] * r_[static_cast<std::size_t>(row[e + 3])];
+    }
+    for (; e < end; ++e)
+      s0 += w[e] * r_[static_cast<std::size_t>(row[e])];
+    return (s0 + s1) + (s2 + s3);
   }
   /// Groups the unknowns into blocks and factorises each block of M + kick B^T D B.
   void build_block_preconditioner(const SoilPhase<dim>& soil, const WaterPhase<dim>& water,
@@ -199,10 +219,15 @@ private:
   std::vector<double> transposed_weight_; ///< weight_ in column order
   std::vector<int> transposed_row_;       ///< the row of each entry, in column order
   mutable std::vector<Vec<dim>> r_;       ///< scratch: D B x
+  struct DragEntry {
+    int col;
+    double weight;
+  };
+  std::vector<std::vector<DragEntry>> row_buffers_; ///< scratch: each thread's rows of B
   std::size_t n_soil_ = 0, n_water_ = 0;
   // the block preconditioner: the unknowns of block g are block_member_[block_start_[g] ..
-  // block_start_[g + 1]), its Cholesky factor L (row-major, s x s) starts at
-  // factor_[factor_start_[g]]
+  // block_start_[g + 1]), the inverse of its part of M + kick B^T D B (row-major, s x s, from
+  // its Cholesky factor, symmetric) starts at factor_[factor_start_[g]]
   std::vector<int> block_start_, block_member_;
   std::vector<std::size_t> factor_start_;
   std::vector<double> factor_;
