@@ -116,6 +116,10 @@ public:
               "Blade depths at which the sidewall pressure and EPWP profiles are written");
       v.real("averaging_window", window_, "m", Range::positive(),
              "Blade advance over which the contact forces are averaged for each report");
+      v.real("report_band", band_, "m", Range::positive(),
+             "Blade advance before each report depth over which summary.json also gives the "
+             "mean and spread of the resistance.csv rows (the single 1 m window is one sample "
+             "of a noisy quantity)");
       v.real("epwp_box_height", epwp_box_height_, "m", Range::positive(),
              "Height of the box below the blade over which the EPWP is averaged");
       v.real("max_out_fraction", max_out_fraction_, "-", Range::closed(0.0, 1.0),
@@ -286,8 +290,9 @@ public:
                                static_cast<double>(out_soil_),
                                static_cast<double>(system_->mixture->report().iterations)};
     if (a.time > 0) {
-      resistance_rows_.push_back(
-          {depth(), a.outer_friction / t, a.inner_friction / t, a.blade / t, total});
+      resistance_rows_.push_back({depth(), a.outer_friction / t, a.inner_friction / t,
+                                  a.blade / t, total,
+                                  a.epwp_time > 0 ? a.epwp_blade / a.epwp_time : NAN});
       last_total_ = total;
     }
     row_.clear();
@@ -304,10 +309,12 @@ public:
     structure_object_->write_output(out_dir, system_->step_count(), system_->time());
     {
       std::ofstream f(out_dir + "/resistance.csv");
-      f << "depth,outer_friction,inner_friction,blade_resistance,total_resistance\n";
-      for (const auto& r : resistance_rows_)
-        f << format_real(r[0]) << "," << format_real(r[1]) << "," << format_real(r[2]) << ","
-          << format_real(r[3]) << "," << format_real(r[4]) << "\n";
+      f << "depth,outer_friction,inner_friction,blade_resistance,total_resistance,epwp_blade\n";
+      for (const auto& r : resistance_rows_) {
+        for (std::size_t c = 0; c < r.size(); ++c)
+          f << (c ? "," : "") << format_real(r[c]);
+        f << "\n";
+      }
     }
     for (const auto& rep : reports_) {
       const std::string tag = depth_tag(rep.depth);
@@ -341,6 +348,33 @@ public:
       r["blade_resistance"] = rep.blade;
       for (const auto& [name, value] : rep.structure_figures)
         r[name] = value;
+      // The band before the report depth: mean and standard deviation of the rows (each row
+      // an average over one timeseries interval; neighbouring rows are correlated, so the
+      // standard deviation is the spread of the quantity, not the error of the mean).
+      Json& band = r["band"];
+      band["from_depth"] = rep.depth - band_;
+      band["to_depth"] = rep.depth;
+      const char* names[] = {"outer_friction", "inner_friction", "blade_resistance",
+                             "total_resistance", "epwp_blade"};
+      for (std::size_t c = 1; c < 6; ++c) {
+        double sum = 0, sum2 = 0;
+        std::size_t count = 0;
+        for (const auto& row : resistance_rows_)
+          if (row[0] > rep.depth - band_ && row[0] <= rep.depth + 1e-9 && std::isfinite(row[c])) {
+            sum += row[c];
+            sum2 += row[c] * row[c];
+            ++count;
+          }
+        const double mean = count ? sum / static_cast<double>(count) : NAN;
+        const double var =
+            count > 1 ? std::max(0.0, (sum2 - static_cast<double>(count) * mean * mean) /
+                                          static_cast<double>(count - 1))
+                      : NAN;
+        band[std::string(names[c - 1]) + "_mean"] = mean;
+        band[std::string(names[c - 1]) + "_std"] = std::sqrt(var);
+        if (c == 4)
+          band["rows"] = static_cast<double>(count);
+      }
     }
     summary["caisson_mode"] = structure_.kind;
     summary["final_blade_depth"] = depth();
@@ -389,6 +423,7 @@ public:
     for (const auto& r : resistance_rows_)
       rows.insert(rows.end(), r.begin(), r.end());
     a.put("scene.resistance_rows", rows);
+    a.put_count("scene.resistance_columns", static_cast<long>(std::tuple_size_v<ResistanceRow>));
     a.put_count("scene.reports", static_cast<long>(reports_.size()));
     for (std::size_t k = 0; k < reports_.size(); ++k) {
       const Report& r = reports_[k];
@@ -428,8 +463,16 @@ public:
     bins_ = a.array("scene.bins");
     const auto& rows = a.array("scene.resistance_rows");
     resistance_rows_.clear();
-    for (std::size_t k = 0; k + 5 <= rows.size(); k += 5)
-      resistance_rows_.push_back({rows[k], rows[k + 1], rows[k + 2], rows[k + 3], rows[k + 4]});
+    // checkpoints written before the EPWP column have 5 columns (no key)
+    const std::size_t columns =
+        a.has("scene.resistance_columns") ? a.size_count("scene.resistance_columns") : 5;
+    for (std::size_t k = 0; columns >= 5 && k + columns <= rows.size(); k += columns) {
+      ResistanceRow r;
+      r.fill(NAN);
+      for (std::size_t c = 0; c < std::min(columns, r.size()); ++c)
+        r[c] = rows[k + c];
+      resistance_rows_.push_back(r);
+    }
     reports_.clear();
     for (std::size_t k = 0; k < a.size_count("scene.reports"); ++k) {
       Report r;
@@ -706,7 +749,7 @@ private:
          excavation_clearance_ = 0.0;
   bool excavate_ = true;
   std::vector<double> report_depths_ = {7.0, 27.0, 36.0};
-  double window_ = 1.0, epwp_box_height_ = 4.8;
+  double window_ = 1.0, band_ = 3.0, epwp_box_height_ = 4.8;
   sph::SoilParameters soil_;
   sph::WaterParameters water_;
   sph::MixtureParameters mixture_;
@@ -724,7 +767,9 @@ private:
   ForceAverages row_, window_sum_;
   std::vector<double> bins_;
   std::vector<Report> reports_;
-  std::vector<std::array<double, 5>> resistance_rows_;
+  /// depth, outer, inner, blade, total resistance, EPWP under the blade of one timeseries row
+  using ResistanceRow = std::array<double, 6>;
+  std::vector<ResistanceRow> resistance_rows_;
 };
 
 } // namespace

@@ -41,6 +41,11 @@ void MixtureParameters::declare(ParameterVisitor& v) {
            "exactly; ~10 times fewer iterations) or jacobi (the diagonal)");
   v.real("drag_block_size", drag_block_size, "particle spacings", Range::closed(0.5, 4.0),
          "Edge of the block preconditioner's cells (2: 2 x 2 cells of both phases in 2D)");
+  v.real("drag_block_overlap", drag_block_overlap, "particle spacings", Range::closed(0.0, 2.0),
+         "Overlap of the block preconditioner's cells: every unknown joins each cell whose box "
+         "grown by this much on every side holds it (additive Schwarz); 0 = disjoint blocks "
+         "(block Jacobi).  1 cuts the iterations ~10x at k = 1e-9 m/s after excavation, at ~3x "
+         "the cost per iteration");
   v.integer("max_iterations", max_iterations, Range::closed(1, 1e6),
             "Largest number of iterations of the implicit drag solve");
   v.real("min_water_completeness", min_water_completeness, "-", Range::closed(0.0, 1.0),
@@ -65,6 +70,9 @@ void MixtureParameters::check() const {
     throw_out_of_range("Mixture/solver_tolerance", solver_tolerance, Range::open(0.0, 1e-2), "-");
   if (!Range::closed(0.5, 4.0).contains(drag_block_size))
     throw_out_of_range("Mixture/drag_block_size", drag_block_size, Range::closed(0.5, 4.0),
+                       "particle spacings");
+  if (!Range::closed(0.0, 2.0).contains(drag_block_overlap))
+    throw_out_of_range("Mixture/drag_block_overlap", drag_block_overlap, Range::closed(0.0, 2.0),
                        "particle spacings");
 }
 
@@ -378,15 +386,12 @@ void MixtureModel<dim>::build_block_preconditioner(const SoilPhase<dim>& soil,
   // around keeps its own cell.  (Measured on the mixture block with free water of test_mixture:
   // 96 CG iterations, against 159 with the water in the cells of its own positions.)
   const double inv_edge = 1.0 / (params_.drag_block_size * particle_spacing_);
-  // integer cell coordinates of every unknown
-  std::vector<std::int64_t> cell(n * dim);
-  const auto set_cell = [&](std::size_t k, const Vec<dim>& x) {
-    for (int d = 0; d < dim; ++d)
-      cell[k * dim + static_cast<std::size_t>(d)] =
-          static_cast<std::int64_t>(std::floor(x[d] * inv_edge));
-  };
+  const double overlap = params_.drag_block_overlap * particle_spacing_;
+  // The grouping position of every unknown: its own for the soil, that soil particle's for the
+  // pore water, its own for water without soil around.
+  std::vector<Vec<dim>> at(n);
   for (std::size_t i = 0; i < ns; ++i)
-    set_cell(i, soil.x[i]);
+    at[i] = soil.x[i];
   for (std::size_t a = 0; a < nw; ++a) {
     const std::size_t k = ns + a;
     int closest = -1;
@@ -399,61 +404,100 @@ void MixtureModel<dim>::build_block_preconditioner(const SoilPhase<dim>& soil,
         closest = row;
       }
     }
-    if (closest >= 0)
-      std::copy_n(cell.begin() + static_cast<std::ptrdiff_t>(closest) * dim, dim,
-                  cell.begin() + static_cast<std::ptrdiff_t>(k) * dim);
-    else
-      set_cell(k, water.x[a]);
+    at[k] = closest >= 0 ? soil.x[static_cast<std::size_t>(closest)] : water.x[a];
   }
-  // The unknowns in lexicographic cell order, by index within a cell: a counting sort over the
-  // cells of the bounding box (std::sort of (cell, index) gives the same order and is the
-  // fallback for a sparse box; the sort took ~2% of the caisson step, serially).
+  // Every unknown joins the cells from floor((x - o) / e) to floor((x + o) / e) in each
+  // direction (one cell for o = 0).  The cells in lexicographic order, the members of a cell by
+  // index: a counting sort over the bounding box of the cells (std::sort of (cell, index) gives
+  // the same order and is the fallback for a sparse box; a serial std::sort took ~2% of the
+  // caisson step).
+  std::vector<std::int64_t> first_cell(n * dim), last_cell(n * dim);
   std::array<std::int64_t, dim> lo, extent;
   lo.fill(std::numeric_limits<std::int64_t>::max());
   extent.fill(std::numeric_limits<std::int64_t>::min());
   for (std::size_t k = 0; k < n; ++k)
     for (std::size_t d = 0; d < dim; ++d) {
-      lo[d] = std::min(lo[d], cell[k * dim + d]);
-      extent[d] = std::max(extent[d], cell[k * dim + d]);
+      const auto c0 = static_cast<std::int64_t>(std::floor((at[k][d] - overlap) * inv_edge));
+      const auto c1 = static_cast<std::int64_t>(std::floor((at[k][d] + overlap) * inv_edge));
+      first_cell[k * dim + d] = c0;
+      last_cell[k * dim + d] = c1;
+      lo[d] = std::min(lo[d], c0);
+      extent[d] = std::max(extent[d], c1);
     }
   double boxes = 1.0;
   for (std::size_t d = 0; d < dim; ++d) {
     extent[d] = n > 0 ? extent[d] - lo[d] + 1 : 1;
     boxes *= static_cast<double>(extent[d]);
   }
-  std::vector<std::uint64_t> key(n);
+  // (cell, unknown) memberships, unknowns in increasing order
+  std::vector<std::uint64_t> key;
+  std::vector<int> who;
+  key.reserve(n);
+  who.reserve(n);
   for (std::size_t k = 0; k < n; ++k) {
-    std::uint64_t v = 0;
+    std::array<std::int64_t, dim> c;
     for (std::size_t d = 0; d < dim; ++d)
-      v = v * static_cast<std::uint64_t>(extent[d]) +
-          static_cast<std::uint64_t>(cell[k * dim + d] - lo[d]);
-    key[k] = v;
+      c[d] = first_cell[k * dim + d];
+    while (true) {
+      std::uint64_t v = 0;
+      for (std::size_t d = 0; d < dim; ++d)
+        v = v * static_cast<std::uint64_t>(extent[d]) + static_cast<std::uint64_t>(c[d] - lo[d]);
+      key.push_back(v);
+      who.push_back(static_cast<int>(k));
+      std::size_t d = dim;
+      while (d-- > 0) {
+        if (c[d] < last_cell[k * dim + d]) {
+          ++c[d];
+          break;
+        }
+        c[d] = first_cell[k * dim + d];
+      }
+      if (d == static_cast<std::size_t>(-1))
+        break;
+    }
   }
-  block_member_.resize(n);
-  if (boxes <= 8.0 * static_cast<double>(n) + 1024.0) {
+  const std::size_t n_members = key.size();
+  std::vector<int> order(n_members);
+  if (boxes <= 8.0 * static_cast<double>(n_members) + 1024.0) {
     const auto n_boxes = static_cast<std::size_t>(boxes);
     std::vector<int> start(n_boxes + 1, 0);
-    for (std::size_t k = 0; k < n; ++k)
-      ++start[key[k] + 1];
+    for (std::size_t q = 0; q < n_members; ++q)
+      ++start[key[q] + 1];
     for (std::size_t c = 0; c < n_boxes; ++c)
       start[c + 1] += start[c];
-    std::vector<int> fill(start.begin(), start.end() - 1);
-    for (std::size_t k = 0; k < n; ++k)
-      block_member_[static_cast<std::size_t>(fill[key[k]]++)] = static_cast<int>(k);
+    for (std::size_t q = 0; q < n_members; ++q)
+      order[static_cast<std::size_t>(start[key[q]]++)] = static_cast<int>(q);
   } else {
-    std::vector<std::pair<std::uint64_t, int>> keyed(n);
-    for (std::size_t k = 0; k < n; ++k)
-      keyed[k] = {key[k], static_cast<int>(k)};
+    std::vector<std::pair<std::uint64_t, int>> keyed(n_members);
+    for (std::size_t q = 0; q < n_members; ++q)
+      keyed[q] = {key[q], static_cast<int>(q)};
     std::sort(keyed.begin(), keyed.end());
-    for (std::size_t q = 0; q < n; ++q)
-      block_member_[q] = keyed[q].second;
+    for (std::size_t q = 0; q < n_members; ++q)
+      order[q] = keyed[q].second;
   }
+  block_member_.resize(n_members);
   block_start_.clear();
-  for (std::size_t q = 0; q < n; ++q)
-    if (q == 0 || key[static_cast<std::size_t>(block_member_[q])] !=
-                      key[static_cast<std::size_t>(block_member_[q - 1])])
+  for (std::size_t q = 0; q < n_members; ++q) {
+    const auto o = static_cast<std::size_t>(order[q]);
+    block_member_[q] = who[o];
+    if (q == 0 || key[o] != key[static_cast<std::size_t>(order[q - 1])])
       block_start_.push_back(static_cast<int>(q));
-  block_start_.push_back(static_cast<int>(n));
+  }
+  block_start_.push_back(static_cast<int>(n_members));
+  // With overlap: where every unknown sits in the blocks (the CG adds its blocks' results)
+  overlapping_ = n_members > n;
+  if (overlapping_) {
+    place_start_.assign(n + 1, 0);
+    for (std::size_t q = 0; q < n_members; ++q)
+      ++place_start_[static_cast<std::size_t>(block_member_[q]) + 1];
+    for (std::size_t k = 0; k < n; ++k)
+      place_start_[k + 1] += place_start_[k];
+    place_.resize(n_members);
+    std::vector<int> fill(place_start_.begin(), place_start_.end() - 1);
+    for (std::size_t q = 0; q < n_members; ++q)
+      place_[static_cast<std::size_t>(fill[static_cast<std::size_t>(block_member_[q])]++)] =
+          static_cast<int>(q);
+  }
   const std::size_t n_blocks = block_start_.size() - 1;
   factor_start_.resize(n_blocks + 1);
   factor_start_[0] = 0;
@@ -473,7 +517,7 @@ void MixtureModel<dim>::build_block_preconditioner(const SoilPhase<dim>& soil,
     // weight), members in increasing order (the columns are visited in block order)
     std::vector<int> slot(d_.size(), -1), slot_row, fill;
     std::vector<std::pair<std::size_t, double>> bucket;
-    std::vector<double> diag_only, inv;
+    std::vector<double> diag_only, inv, col;
 #pragma omp for schedule(static)
     for (long gg = 0; gg < nb; ++gg) {
       const auto g = static_cast<std::size_t>(gg);
@@ -510,25 +554,30 @@ void MixtureModel<dim>::build_block_preconditioner(const SoilPhase<dim>& soil,
       }
       // Cholesky, in place on the lower triangle (a principal block of the SPD operator is
       // SPD; should round-off make a pivot non-positive, the block falls back to its diagonal)
+      // (Every inner loop below runs along a contiguous row as an axpy, so that it vectorises
+      // and has no chain of dependent additions: the factorisation and inverse of the
+      // overlapping blocks, up to ~60 unknowns, would otherwise dominate the step.)
       bool ok = true;
       diag_only.resize(s);
+      col.resize(s);
       for (std::size_t p = 0; p < s; ++p)
         diag_only[p] = a[p * s + p];
-      for (std::size_t j = 0; j < s && ok; ++j) {
-        double djj = a[j * s + j];
-        for (std::size_t q = 0; q < j; ++q)
-          djj -= a[j * s + q] * a[j * s + q];
+      // right-looking: column j of L, then the rank-one update of the trailing lower triangle
+      for (std::size_t j = 0; j < s; ++j) {
+        const double djj = a[j * s + j];
         if (!(djj > 0)) {
           ok = false;
           break;
         }
         const double ljj = std::sqrt(djj);
         a[j * s + j] = ljj;
+        for (std::size_t i = j + 1; i < s; ++i)
+          col[i] = a[i * s + j] = a[i * s + j] / ljj;
         for (std::size_t i = j + 1; i < s; ++i) {
-          double v = a[i * s + j];
-          for (std::size_t q = 0; q < j; ++q)
-            v -= a[i * s + q] * a[j * s + q];
-          a[i * s + j] = v / ljj;
+          const double lij = col[i];
+          double* ai = a + i * s;
+          for (std::size_t q = j + 1; q <= i; ++q)
+            ai[q] -= lij * col[q];
         }
       }
       if (!ok) {
@@ -539,26 +588,35 @@ void MixtureModel<dim>::build_block_preconditioner(const SoilPhase<dim>& soil,
       }
       // The explicit inverse A^-1 = L^-T L^-1: the CG then applies the block as one dense
       // product (no divisions, no dependent chains; the triangular solves took ~40% of the CG
-      // time).  X = L^-1 (lower) is built in `inv`, then A^-1 = X^T X written over the block,
-      // both triangles.
+      // time).  X = L^-1 (lower) row by row in `inv`: X_i = (e_i - sum_{q<i} L_iq X_q) / L_ii.
       inv.assign(s * s, 0.0);
-      for (std::size_t j = 0; j < s; ++j) {
-        inv[j * s + j] = 1.0 / a[j * s + j];
-        for (std::size_t i = j + 1; i < s; ++i) {
-          double v = 0.0;
-          for (std::size_t q = j; q < i; ++q)
-            v -= a[i * s + q] * inv[q * s + j];
-          inv[i * s + j] = v / a[i * s + i];
+      for (std::size_t i = 0; i < s; ++i) {
+        double* xi = inv.data() + i * s;
+        xi[i] = 1.0;
+        for (std::size_t q = 0; q < i; ++q) {
+          const double liq = a[i * s + q];
+          const double* xq = inv.data() + q * s;
+          for (std::size_t j = 0; j <= q; ++j)
+            xi[j] -= liq * xq[j];
+        }
+        const double rl = 1.0 / a[i * s + i];
+        for (std::size_t j = 0; j <= i; ++j)
+          xi[j] *= rl;
+      }
+      // A^-1 = X^T X: the rank-one terms of the rows of X, lower triangle, then mirrored
+      std::fill(a, a + s * s, 0.0);
+      for (std::size_t i = 0; i < s; ++i) {
+        const double* xi = inv.data() + i * s;
+        for (std::size_t p = 0; p <= i; ++p) {
+          const double xip = xi[p];
+          double* ap = a + p * s;
+          for (std::size_t q = 0; q <= p; ++q)
+            ap[q] += xip * xi[q];
         }
       }
-      // (A^-1)_pq = sum_{i >= max(p,q)} X_ip X_iq
       for (std::size_t p = 0; p < s; ++p)
-        for (std::size_t q = 0; q <= p; ++q) {
-          double v = 0.0;
-          for (std::size_t i = p; i < s; ++i)
-            v += inv[i * s + p] * inv[i * s + q];
-          a[p * s + q] = a[q * s + p] = v;
-        }
+        for (std::size_t q = 0; q < p; ++q)
+          a[q * s + p] = a[p * s + q];
     }
   }
 }
@@ -576,7 +634,11 @@ int MixtureModel<dim>::conjugate_gradients(const std::vector<double>& mass, doub
   const std::size_t block_chunks = (n_blocks + blocks_per_chunk - 1) / blocks_per_chunk;
   std::vector<Vec<dim>> r(n), z(n), p(n), ap(n);
   r_.resize(n_rows);
-  std::vector<double> part_xap(col_chunks), part_rz(block_chunks), part_rr(block_chunks);
+  // the sums of r . z and r . r: over the blocks' chunks with disjoint blocks (fused with the
+  // block solves), over the unknowns' chunks with overlapping ones
+  const std::size_t rz_chunks = overlapping_ ? col_chunks : block_chunks;
+  std::vector<double> part_xap(col_chunks), part_rz(rz_chunks), part_rr(rz_chunks);
+  std::vector<Vec<dim>> w(overlapping_ ? block_member_.size() : 0); // blocks' results
   const auto sum = [](const std::vector<double>& parts) {
     double s = 0.0;
     for (const double v : parts)
@@ -587,7 +649,8 @@ int MixtureModel<dim>::conjugate_gradients(const std::vector<double>& mass, doub
   double rz = 0.0, alpha = 0.0, beta = 0.0;
   bool done = false;
   const long nr = static_cast<long>(n_rows), ncc = static_cast<long>(col_chunks),
-             nbc = static_cast<long>(block_chunks), nl = static_cast<long>(n);
+             nbc = static_cast<long>(block_chunks), nl = static_cast<long>(n),
+             nbl = static_cast<long>(n_blocks);
 #pragma omp parallel
   {
     std::vector<Vec<dim>> y; // the block solve's scratch
@@ -612,7 +675,67 @@ int MixtureModel<dim>::conjugate_gradients(const std::vector<double>& mass, doub
     };
     // For every block: u += alpha p and r -= alpha ap (step > 0) or r = b - ap (first),
     // z = P^-1 r on the block, and the chunks' partial sums of r . z and r . r.
+    // With overlapping blocks (additive Schwarz, z = sum_g R_g^T A_g^-1 R_g r): the update with
+    // r . r over the unknowns, every block's product into w, then each unknown adds its places.
+    const auto update_and_precondition_overlapping = [&](bool first) {
+#pragma omp for schedule(static)
+      for (long cc = 0; cc < ncc; ++cc) {
+        const auto c = static_cast<std::size_t>(cc);
+        double prr = 0.0;
+        const std::size_t end = std::min(n, (c + 1) * unknowns_per_chunk);
+        for (std::size_t k = c * unknowns_per_chunk; k < end; ++k) {
+          if (first) {
+            r[k] = b[k] - ap[k];
+          } else {
+            u[k] += alpha * p[k];
+            r[k] -= alpha * ap[k];
+          }
+          prr += r[k].squaredNorm();
+        }
+        part_rr[c] = prr;
+      }
+#pragma omp for schedule(static)
+      for (long gg = 0; gg < nbl; ++gg) {
+        const auto g = static_cast<std::size_t>(gg);
+        const auto begin = static_cast<std::size_t>(block_start_[g]);
+        const auto s = static_cast<std::size_t>(block_start_[g + 1]) - begin;
+        const double* inv = factor_.data() + factor_start_[g];
+        y.resize(s);
+        for (std::size_t i = 0; i < s; ++i)
+          y[i] = r[static_cast<std::size_t>(block_member_[begin + i])];
+        for (std::size_t i = 0; i < s; ++i) {
+          const double* row = inv + i * s;
+          Vec<dim> v = Vec<dim>::Zero(), v1 = v;
+          std::size_t q = 0;
+          for (; q + 1 < s; q += 2) {
+            v += row[q] * y[q];
+            v1 += row[q + 1] * y[q + 1];
+          }
+          if (q < s)
+            v += row[q] * y[q];
+          w[begin + i] = v + v1;
+        }
+      }
+#pragma omp for schedule(static)
+      for (long cc = 0; cc < ncc; ++cc) {
+        const auto c = static_cast<std::size_t>(cc);
+        double prz = 0.0;
+        const std::size_t end = std::min(n, (c + 1) * unknowns_per_chunk);
+        for (std::size_t k = c * unknowns_per_chunk; k < end; ++k) {
+          Vec<dim> v = Vec<dim>::Zero();
+          for (int e = place_start_[k]; e < place_start_[k + 1]; ++e)
+            v += w[static_cast<std::size_t>(place_[static_cast<std::size_t>(e)])];
+          z[k] = v;
+          prz += r[k].dot(v);
+        }
+        part_rz[c] = prz;
+      }
+    };
     const auto update_and_precondition = [&](bool first) {
+      if (overlapping_) {
+        update_and_precondition_overlapping(first);
+        return;
+      }
 #pragma omp for schedule(static)
       for (long cc = 0; cc < nbc; ++cc) {
         const auto c = static_cast<std::size_t>(cc);
@@ -792,6 +915,7 @@ void MixtureModel<dim>::solve_drag(SoilPhase<dim>& soil, WaterPhase<dim>& water,
         block_member_[k] = static_cast<int>(k);
         factor_[k] = 1.0 / (mass[k] + kick * diag_[k]);
       }
+      overlapping_ = false;
       report_.blocks = report_.largest_block = 0;
     }
     const double target = params_.solver_tolerance * b_norm;

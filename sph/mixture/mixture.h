@@ -59,7 +59,13 @@
 /// particle spacings, each pore-water particle in the block of the soil particle closest to it,
 /// each block of M + dt B^T D B factorised by Cholesky) holds the co-moving and the relative
 /// motion of every co-located pair exactly: 41 iterations on the same system (1655 -> 109 at
-/// k = 1e-9 m/s; docs/performance.md).
+/// k = 1e-9 m/s; docs/performance.md).  Each block is applied as its explicit inverse.
+/// With Mixture/drag_block_overlap > 0 the cells overlap (every unknown joins each cell whose
+/// box grown by the overlap holds it) and the blocks' inverses are added (additive Schwarz,
+/// still symmetric positive definite): at k = 1e-9 m/s after an excavation the disjoint blocks
+/// need ~1000 iterations (the slow modes sit at the soil's free surfaces, where free water
+/// lies across the block borders), cells of 3 spacings with an overlap of 1 ~180 -- at about
+/// three times the cost per iteration and per factorisation, so not the default for k = 1e-5.
 /// Drag::explicit_ adds the drag to the accelerations instead and limits the step by the
 /// relaxation time min_k m_k / (B^T D B)_kk (criterion "drag"), as the paper's scheme did.
 
@@ -92,9 +98,10 @@ struct MixtureParameters {
   /// Preconditioner of the CG drag solve: "block" (block Jacobi over spatial aggregates: both
   /// phases' unknowns in cells of drag_block_size particle spacings, each pore-water particle
   /// with the soil particle it is closest to, each block's part of M + dt B^T D B factorised
-  /// exactly) or "jacobi" (the diagonal).
+  /// exactly; overlapping cells with drag_block_overlap > 0) or "jacobi" (the diagonal).
   std::string drag_preconditioner = "block";
   double drag_block_size = 2.0;        ///< edge of the preconditioner's cells [particle spacings]
+  double drag_block_overlap = 0.0;     ///< overlap of the cells [particle spacings]; 0: disjoint
   double min_porosity = 0.05;          ///< lower bound of the interpolated water porosity
   double min_water_completeness = 0.5; ///< lower bound of Omega in n = 1 - S / Omega
   double drag_factor = 0.5;            ///< explicit drag: dt <= factor * relaxation time
@@ -229,6 +236,10 @@ private:
   // block_start_[g + 1]), the inverse of its part of M + kick B^T D B (row-major, s x s, from
   // its Cholesky factor, symmetric) starts at factor_[factor_start_[g]]
   std::vector<int> block_start_, block_member_;
+  // with overlapping blocks (drag_block_overlap > 0): the places of unknown k in block_member_
+  // are place_[place_start_[k] .. place_start_[k + 1])
+  bool overlapping_ = false;
+  std::vector<int> place_start_, place_;
   std::vector<std::size_t> factor_start_;
   std::vector<double> factor_;
   double particle_spacing_ = 0.0;

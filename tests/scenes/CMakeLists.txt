@@ -183,16 +183,29 @@ caisson_scene_test(caisson_small caisson.prm
         --expect "reports.d6.5m.blade_resistance > 0" --expect "reports.d4m.epwp_blade > 0"
         --columns depth,total_resistance,epwp_blade,soil_particles
         --png caisson_sidewall_pressure.png --png caisson_resistance.png
+        --png caisson_epwp_depth.png
   TIMEOUT 900)
+# The band statistics of summary.json (mean and spread over Caisson/report_band before each
+# report depth) recomputed from resistance.csv.
+add_test(NAME caisson_small:band
+         COMMAND ${CAISSON_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/check_band.py
+                 ${CAISSON_TEST_OUT}/caisson_small)
+set_tests_properties(caisson_small:band PROPERTIES FIXTURES_REQUIRED caisson_small
+                     LABELS validation)
 # Stability (issue 6): sinking at 10 m/s, k = 1e-9 m/s, a 100 times stiffer soil.
 caisson_scene_test(stability_caisson_fast caisson.prm
   SET ${CAISSON_SMALL} Caisson/final_depth=8 "Caisson/report_depths=8"
       "Structure/Motion/velocity_schedule=0:-10" Output/plots=false
   CHECK --expect "final_blade_depth > 7.99" LABELS stability TIMEOUT 900)
+# k = 1e-9 m/s through the first excavation (4.8 m), with the overlapping-block preconditioner
+# the full-size run uses (measured 2026-12-15: 11 s, 31-41 CG iterations per step before the
+# excavation and 86 after; the disjoint blocks 24 s, 100-240 and ~800).
 caisson_scene_test(stability_caisson_low_permeability caisson.prm
-  SET ${CAISSON_SMALL} Caisson/final_depth=4 "Caisson/report_depths=4"
-      Mixture/hydraulic_conductivity=1e-9 Output/plots=false
-  CHECK --expect "final_blade_depth > 3.99" LABELS stability TIMEOUT 900)
+  SET ${CAISSON_SMALL} Caisson/final_depth=6 "Caisson/report_depths=6"
+      Mixture/hydraulic_conductivity=1e-9 Mixture/drag_block_size=3 Mixture/drag_block_overlap=1
+      Output/plots=false
+  CHECK --expect "final_blade_depth > 5.99" --expect "removed_soil_particles > 0"
+  LABELS stability TIMEOUT 900)
 caisson_scene_test(stability_caisson_stiff_soil caisson.prm
   SET ${CAISSON_SMALL} Caisson/final_depth=0.5 "Caisson/report_depths=0.5"
       Soil/youngs_modulus=4.5e9 Output/plots=false

@@ -24,7 +24,8 @@ struct Block {
 
 Block make_block(double k, double water_above = 0.0,
                  DragIntegration drag = DragIntegration::implicit, const std::string& solver = "cg",
-                 const std::string& preconditioner = "block") {
+                 const std::string& preconditioner = "block", double block_size = 2.0,
+                 double block_overlap = 0.0) {
   Block b;
   KernelParameters kp;
   TimeSteppingParameters tp;
@@ -40,6 +41,8 @@ Block make_block(double k, double water_above = 0.0,
   mp.drag = drag;
   mp.drag_solver = solver;
   mp.drag_preconditioner = preconditioner;
+  mp.drag_block_size = block_size;
+  mp.drag_block_overlap = block_overlap;
   s.soil_model = std::make_unique<SoilModel<2>>(sp, s.gravity(), b.dx);
   s.water_model = std::make_unique<WaterModel<2>>(wp, s.gravity(), 1.0 + water_above);
   s.mixture = std::make_unique<MixtureModel<2>>(mp, sp.grain_density, wp.reference_density, 9.81);
@@ -174,17 +177,23 @@ TEST_CASE("Implicit drag reaches the Darcy balance for any step", "[sph][mixture
 
 TEST_CASE("The CG drag solve agrees with the direct (LDL^T) solve", "[sph][mixture][drag]") {
   // The same random relative velocities and a stiff drag (dt = 1e4 relaxation times): the
-  // matrix-free CG solve (tolerance 1e-10) with either preconditioner and the exact sparse
+  // matrix-free CG solve (tolerance 1e-10) with every preconditioner and the exact sparse
   // LDL^T of the assembled matrix give the same velocities to ~ the CG tolerance times the
   // condition number.  The block preconditioner (cells of 2 x 2 particle spacings, both
   // phases, free water above the soil in cells of its own) needs far fewer iterations than the
-  // diagonal one.
-  std::vector<Vec<2>> result[3];
-  int iterations[3] = {0, 0, 0};
-  const char* solvers[3] = {"cg", "cg", "direct"};
-  const char* preconditioners[3] = {"block", "jacobi", "block"};
-  for (int k = 0; k < 3; ++k) {
-    auto b = make_block(1e-6, 0.2, DragIntegration::implicit, solvers[k], preconditioners[k]);
+  // diagonal one, and overlapping cells (3 x 3 spacings grown by one spacing on every side:
+  // additive Schwarz) fewer still.
+  constexpr int n_cases = 4;
+  std::vector<Vec<2>> result[n_cases];
+  int iterations[n_cases] = {0, 0, 0, 0};
+  std::size_t blocks[n_cases] = {0, 0, 0, 0}, largest[n_cases] = {0, 0, 0, 0};
+  const char* solvers[n_cases] = {"cg", "cg", "cg", "direct"};
+  const char* preconditioners[n_cases] = {"block", "jacobi", "block", "block"};
+  const double block_size[n_cases] = {2, 2, 3, 2}, overlap[n_cases] = {0, 0, 1, 0};
+  const std::size_t exact = n_cases - 1;
+  for (int k = 0; k < n_cases; ++k) {
+    auto b = make_block(1e-6, 0.2, DragIntegration::implicit, solvers[k], preconditioners[k],
+                        block_size[k], overlap[k]);
     auto& s = *b.sys;
     std::uint64_t state = 12345;
     auto rnd = [&]() {
@@ -199,30 +208,38 @@ TEST_CASE("The CG drag solve agrees with the direct (LDL^T) solve", "[sph][mixtu
     s.compute_rates();
     s.mixture->solve_drag(*s.soil, *s.water, nullptr, 1e-3);
     iterations[k] = s.mixture->report().iterations;
-    if (k == 0) {
-      // 20 x 20 soil particles in cells of 2 x 2 with their pore water: 10 x 10 blocks of 8
-      // (the top row's blocks also take the free water whose closest soil particle is theirs:
-      // 12), and the rest of the free water in blocks of its own
-      CHECK(s.mixture->report().blocks > 100);
-      CHECK(s.mixture->report().largest_block <= 12);
-    }
+    blocks[k] = s.mixture->report().blocks;
+    largest[k] = s.mixture->report().largest_block;
     result[k] = s.soil->v_half;
     result[k].insert(result[k].end(), s.water->v_half.begin(), s.water->v_half.end());
   }
-  for (int k = 0; k < 2; ++k) {
-    INFO("cg with the " << preconditioners[k] << " preconditioner: " << iterations[k]
+  // 20 x 20 soil particles in cells of 2 x 2 with their pore water: 10 x 10 blocks of 8 (the
+  // top row's blocks also take the free water whose closest soil particle is theirs: 12), and
+  // the rest of the free water in blocks of its own
+  CHECK(blocks[0] > 100);
+  CHECK(largest[0] <= 12);
+  // overlapping: a cell of 3 x 3 spacings grown by one spacing each side holds the unknowns of
+  // 5 x 5 lattice sites, both phases: 50, plus free water at the top
+  CHECK(largest[2] >= 50);
+  CHECK(largest[2] <= 50 + 2 * 5 + 10);
+  for (std::size_t k = 0; k < exact; ++k) {
+    INFO("cg with the " << preconditioners[k] << " preconditioner, cells of " << block_size[k]
+                        << " spacings, overlap " << overlap[k] << ": " << iterations[k]
                         << " iterations");
-    REQUIRE(result[k].size() == result[2].size());
+    REQUIRE(result[k].size() == result[exact].size());
     double diff = 0, scale = 0;
     for (std::size_t i = 0; i < result[k].size(); ++i) {
-      diff = std::max(diff, (result[k][i] - result[2][i]).norm());
-      scale = std::max(scale, result[2][i].norm());
+      diff = std::max(diff, (result[k][i] - result[exact][i]).norm());
+      scale = std::max(scale, result[exact][i].norm());
     }
     CHECK(scale > 1e-3);
     CHECK(diff < 1e-6 * std::max(scale, 1.0));
   }
-  // measured: 96 (block) against 620 (jacobi) iterations
+  // measured: 96 (block) against 620 (jacobi) iterations, overlapping: see the message
+  INFO("iterations: block " << iterations[0] << ", jacobi " << iterations[1] << ", overlapping "
+                            << iterations[2]);
   CHECK(iterations[0] * 3 < iterations[1]);
+  CHECK(iterations[2] * 2 < iterations[0]);
 }
 
 TEST_CASE("Sparse water next to soil: the porosity bound Omega >= min_water_completeness",
@@ -333,6 +350,12 @@ TEST_CASE("The drag solver's parameters are checked before any work",
   CHECK_THROWS_WITH(MixtureModel<2>(p, 2650, 1000, 9.81),
                     Catch::Contains("Mixture/drag_block_size") && Catch::Contains("[0.5, 4]"));
   p.drag_block_size = 2.0;
+  p.drag_block_overlap = -0.5;
+  CHECK_THROWS_WITH(MixtureModel<2>(p, 2650, 1000, 9.81),
+                    Catch::Contains("Mixture/drag_block_overlap") && Catch::Contains("[0, 2]"));
+  p.drag_block_overlap = 2.5;
+  CHECK_THROWS_AS(MixtureModel<2>(p, 2650, 1000, 9.81), InputError);
+  p.drag_block_overlap = 1.0;
   MixtureModel<2> m(p, 2650, 1000, 9.81);
   CHECK_THROWS_AS(m.set_particle_spacing(0.0), std::invalid_argument);
 }
