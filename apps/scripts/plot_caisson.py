@@ -53,7 +53,18 @@ if maps:
     fig.tight_layout()
     fig.savefig(os.path.join(d, "caisson_epwp.png"), dpi=120)
 
-# Resistance against depth
+# Resistance and EPWP under the blade against depth
+
+
+def save_depth_plot(ax, fig, ylabel, name):
+    ax.set_xlabel("blade depth [m]")
+    ax.set_ylabel(ylabel)
+    ax.grid(alpha=0.3)
+    ax.legend()
+    fig.tight_layout()
+    fig.savefig(os.path.join(d, name), dpi=120)
+
+
 r = read_csv(os.path.join(d, "resistance.csv"))
 if r:
     fig, ax = plt.subplots(figsize=(6, 4.5))
@@ -62,20 +73,10 @@ if r:
                        ("blade_resistance", "blade resistance"),
                        ("total_resistance", "total")]:
         ax.plot(r["depth"], [v / 1e6 for v in r[key]], label=label)
-    ax.set_xlabel("blade depth [m]")
-    ax.set_ylabel("sinking resistance [MN/m]")
-    ax.grid(alpha=0.3)
-    ax.legend()
-    fig.tight_layout()
-    fig.savefig(os.path.join(d, "caisson_resistance.png"), dpi=120)
+    save_depth_plot(ax, fig, "sinking resistance [MN/m]", "caisson_resistance.png")
     if "epwp_blade" in r:
         fig, ax = plt.subplots(figsize=(6, 4.5))
         ax.plot(r["depth"], [v / 1e3 for v in r["epwp_blade"]], label="this run (box mean)")
         ax.axhspan(200, 240, color="tab:red", alpha=0.2, label="paper at 7 m: 200-240 kPa")
         ax.axhline(500, color="tab:red", ls="--", label="paper at 36 m: > 500 kPa")
-        ax.set_xlabel("blade depth [m]")
-        ax.set_ylabel("EPWP under the blade [kPa]")
-        ax.grid(alpha=0.3)
-        ax.legend()
-        fig.tight_layout()
-        fig.savefig(os.path.join(d, "caisson_epwp_depth.png"), dpi=120)
+        save_depth_plot(ax, fig, "EPWP under the blade [kPa]", "caisson_epwp_depth.png")

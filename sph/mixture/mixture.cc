@@ -22,6 +22,27 @@
 
 namespace caisson::sph {
 
+namespace {
+
+/// Stable counting sort of the indices 0 .. key.size() - 1 by their keys in [0, n_keys): the
+/// indices with key c are order[start[c] .. start[c + 1]), in increasing order.
+template <class Key>
+void counting_sort(const std::vector<Key>& key, std::size_t n_keys, std::vector<int>& start,
+                   std::vector<int>& order) {
+  start.assign(n_keys + 1, 0);
+  for (const Key k : key)
+    ++start[static_cast<std::size_t>(k) + 1];
+  for (std::size_t c = 0; c < n_keys; ++c)
+    start[c + 1] += start[c];
+  order.resize(key.size());
+  std::vector<int> fill(start.begin(), start.end() - 1);
+  for (std::size_t q = 0; q < key.size(); ++q)
+    order[static_cast<std::size_t>(fill[static_cast<std::size_t>(key[q])]++)] =
+        static_cast<int>(q);
+}
+
+} // namespace
+
 void MixtureParameters::declare(ParameterVisitor& v) {
   v.real("hydraulic_conductivity", hydraulic_conductivity, "m/s", Range::positive(),
          "Hydraulic conductivity k of the soil (Darcy drag, eq 7)");
@@ -292,18 +313,7 @@ void MixtureModel<dim>::compute_pore_pressure(
       entry_row_[static_cast<std::size_t>(q)] = static_cast<int>(i);
   // The transpose (counting sort by column, deterministic) and the diagonal of B^T D B.
   const std::size_t n = ns + nw;
-  col_start_.assign(n + 1, 0);
-  for (std::size_t q = 0; q < n_entries; ++q)
-    ++col_start_[static_cast<std::size_t>(col_[q]) + 1];
-  for (std::size_t kk = 0; kk < n; ++kk)
-    col_start_[kk + 1] += col_start_[kk];
-  col_entry_.resize(n_entries);
-  {
-    std::vector<int> fill(col_start_.begin(), col_start_.end() - 1);
-    for (std::size_t q = 0; q < n_entries; ++q)
-      col_entry_[static_cast<std::size_t>(fill[static_cast<std::size_t>(col_[q])]++)] =
-          static_cast<int>(q);
-  }
+  counting_sort(col_, n, col_start_, col_entry_);
   transposed_weight_.resize(n_entries);
   transposed_row_.resize(n_entries);
   for (std::size_t e = 0; e < n_entries; ++e) {
@@ -459,14 +469,8 @@ void MixtureModel<dim>::build_block_preconditioner(const SoilPhase<dim>& soil,
   const std::size_t n_members = key.size();
   std::vector<int> order(n_members);
   if (boxes <= 8.0 * static_cast<double>(n_members) + 1024.0) {
-    const auto n_boxes = static_cast<std::size_t>(boxes);
-    std::vector<int> start(n_boxes + 1, 0);
-    for (std::size_t q = 0; q < n_members; ++q)
-      ++start[key[q] + 1];
-    for (std::size_t c = 0; c < n_boxes; ++c)
-      start[c + 1] += start[c];
-    for (std::size_t q = 0; q < n_members; ++q)
-      order[static_cast<std::size_t>(start[key[q]]++)] = static_cast<int>(q);
+    std::vector<int> start;
+    counting_sort(key, static_cast<std::size_t>(boxes), start, order);
   } else {
     std::vector<std::pair<std::uint64_t, int>> keyed(n_members);
     for (std::size_t q = 0; q < n_members; ++q)
@@ -486,18 +490,8 @@ void MixtureModel<dim>::build_block_preconditioner(const SoilPhase<dim>& soil,
   block_start_.push_back(static_cast<int>(n_members));
   // With overlap: where every unknown sits in the blocks (the CG adds its blocks' results)
   overlapping_ = n_members > n;
-  if (overlapping_) {
-    place_start_.assign(n + 1, 0);
-    for (std::size_t q = 0; q < n_members; ++q)
-      ++place_start_[static_cast<std::size_t>(block_member_[q]) + 1];
-    for (std::size_t k = 0; k < n; ++k)
-      place_start_[k + 1] += place_start_[k];
-    place_.resize(n_members);
-    std::vector<int> fill(place_start_.begin(), place_start_.end() - 1);
-    for (std::size_t q = 0; q < n_members; ++q)
-      place_[static_cast<std::size_t>(fill[static_cast<std::size_t>(block_member_[q])]++)] =
-          static_cast<int>(q);
-  }
+  if (overlapping_)
+    counting_sort(block_member_, n, place_start_, place_);
   const std::size_t n_blocks = block_start_.size() - 1;
   factor_start_.resize(n_blocks + 1);
   factor_start_[0] = 0;

@@ -171,38 +171,28 @@ private:
   void apply_drag(const std::vector<Vec<dim>>& x, std::vector<Vec<dim>>& y) const;
   /// Row i of D B x.
   Vec<dim> drag_row(std::size_t i, const std::vector<Vec<dim>>& x) const {
-    // four independent partial sums: one accumulator would make every entry wait for the
-    // previous addition (the latency chain, not the memory, bounded these loops)
-    Vec<dim> s0 = Vec<dim>::Zero(), s1 = s0, s2 = s0, s3 = s0;
-    const auto* w = weight_.data();
-    const auto* c = col_.data();
-    int q = row_start_[i];
-    const int end = row_start_[i + 1];
-    for (; q + 3 < end; q += 4) {
-      s0 += w[q] * x[static_cast<std::size_t>(c[q])];
-      s1 += w[q + 1] * x[static_cast<std::size_t>(c[q + 1])];
-      s2 += w[q + 2] * x[static_cast<std::size_t>(c[q + 2])];
-      s3 += w[q + 3] * x[static_cast<std::size_t>(c[q + 3])];
-    }
-    for (; q < end; ++q)
-      s0 += w[q] * x[static_cast<std::size_t>(c[q])];
-    return d_[i] * ((s0 + s1) + (s2 + s3));
+    return d_[i] * gather_sum(weight_.data(), col_.data(), row_start_[i], row_start_[i + 1], x);
   }
   /// Entry k of B^T r_ (r_ = D B x of the same apply).
   Vec<dim> transposed_column(std::size_t k) const {
+    return gather_sum(transposed_weight_.data(), transposed_row_.data(), col_start_[k],
+                      col_start_[k + 1], r_);
+  }
+  /// sum_{e in [begin, end)} w[e] x[index[e]], in four independent partial sums: one
+  /// accumulator would make every entry wait for the previous addition (that latency chain,
+  /// not the memory, bounded the drag's B and B^T passes).
+  static Vec<dim> gather_sum(const double* w, const int* index, int begin, int end,
+                             const std::vector<Vec<dim>>& x) {
     Vec<dim> s0 = Vec<dim>::Zero(), s1 = s0, s2 = s0, s3 = s0;
-    const auto* w = transposed_weight_.data();
-    const auto* row = transposed_row_.data();
-    int e = col_start_[k];
-    const int end = col_start_[k + 1];
+    int e = begin;
     for (; e + 3 < end; e += 4) {
-      s0 += w[e] * r_[static_cast<std::size_t>(row[e])];
-      s1 += w[e + 1] * r_[static_cast<std::size_t>(row[e + 1])];
-      s2 += w[e + 2] * r_[static_cast<std::size_t>(row[e + 2])];
-      s3 += w[e + 3] * r_[static_cast<std::size_t>(row[e + 3])];
+      s0 += w[e] * x[static_cast<std::size_t>(index[e])];
+      s1 += w[e + 1] * x[static_cast<std::size_t>(index[e + 1])];
+      s2 += w[e + 2] * x[static_cast<std::size_t>(index[e + 2])];
+      s3 += w[e + 3] * x[static_cast<std::size_t>(index[e + 3])];
     }
     for (; e < end; ++e)
-      s0 += w[e] * r_[static_cast<std::size_t>(row[e])];
+      s0 += w[e] * x[static_cast<std::size_t>(index[e])];
     return (s0 + s1) + (s2 + s3);
   }
   /// Groups the unknowns into blocks and factorises each block of M + kick B^T D B.
