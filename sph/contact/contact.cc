@@ -22,6 +22,11 @@ void ContactParameters::declare(ParameterVisitor& v) {
   v.flag("intrinsic_reinitialisation", intrinsic_reinitialisation,
          "In a mixture, eq 23 averages the pore water's intrinsic density rho/n (true) or its "
          "apparent density rho (false: mixes the porosities next to the excavated well)");
+  v.flag("hydrostatic_reinitialisation", hydrostatic_reinitialisation,
+         "Eq 23 averages the water's deviation from its hydrostatic density (true) or the "
+         "density itself (false: the Shepard average over the one-sided support at the blade "
+         "and the free surface takes the deeper neighbours' density and, repeated every step, "
+         "pumps the pore pressure up)");
   v.real("step_factor", step_factor, "-", Range::open_closed(0.0, 1.0),
          "Time step <= factor * d0 / largest surface speed");
 }

@@ -36,6 +36,9 @@ struct ContactParameters {
   bool reinitialise_density = true;   ///< eq 23 for particles next to the structure, every step
   /// eq 23 on the pore water's intrinsic density (true) or on its apparent density (false)
   bool intrinsic_reinitialisation = true;
+  /// eq 23 on the water's deviation from the hydrostatic density (true) or on the density
+  /// itself (false: the one-sided Shepard average pumps density from the deeper neighbours)
+  bool hydrostatic_reinitialisation = true;
   double step_factor = 0.25; ///< dt <= factor d0 / max |v_surface|
 
   void declare(ParameterVisitor& v);

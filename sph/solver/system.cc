@@ -166,10 +166,15 @@ template <int dim>
 const SystemRates& ParticleSystem<dim>::compute_rates() {
   const auto t0 = Clock::now();
   if (contact && contact->parameters().reinitialise_density) {
-    if (water)
+    if (water) {
+      std::function<double(const Vec<dim>&)> hydrostatic;
+      if (contact->parameters().hydrostatic_reinitialisation && water_model)
+        hydrostatic = [this](const Vec<dim>& x) { return water_model->hydrostatic_density(x); };
       reinitialise_density_near(
           *water, grid_, water_cells_, kernel_,
-          mixture && contact->parameters().intrinsic_reinitialisation ? &water->n : nullptr);
+          mixture && contact->parameters().intrinsic_reinitialisation ? &water->n : nullptr,
+          hydrostatic);
+    }
     if (soil)
       reinitialise_density_near(*soil, grid_, soil_cells_, kernel_, nullptr);
   }

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <functional>
 #include <string>
 
 #include "sph/contact/reinitialisation.h"
@@ -340,6 +341,52 @@ TEST_CASE("Eq 23 next to a porosity jump averages the intrinsic density of the p
   // measured: 0.124 (the interpolated porosity changes over a kernel width, so the mixing is
   // smaller than the ~0.75 next to a sharp jump in the caisson's well)
   CHECK(worst_apparent > 0.05);
+}
+
+TEST_CASE("Eq 23 keeps the hydrostatic state next to the free surface", "[sph][mixture][contact]") {
+  // Pore water under free water (its surface at y = 1.3), every particle flagged near the
+  // structure, the water in a stratified state rho~ = rho~_h(x) = 1000 (1 + 0.02 (1.3 - y))
+  // (the hydrostatic density grows linearly with depth; this block has no gravity of its own,
+  // so the reference is given here as the system gives WaterModel::hydrostatic_density).
+  // Referenced to rho~_h (the default) eq 23 keeps it to round-off; the plain Shepard average
+  // takes the deeper neighbours' density at the free surface (a one-sided support), which every
+  // step of the caisson run repeated until the pore water under the blade held ~40 kPa of excess
+  // pressure.
+  double plain_top = 0, plain_worst = 0, referenced_worst = 0;
+  const auto rho_h = [](const Vec<2>& x) { return 1000 * (1 + 0.02 * (1.3 - x[1])); };
+  for (const bool referenced : {true, false}) {
+    auto b = make_block(1e-4, 0.3);
+    auto& w = *b.sys->water;
+    for (std::size_t a = 0; a < w.size(); ++a) {
+      w.rho[a] = w.n[a] * rho_h(w.x[a]);
+      w.rho_half[a] = w.rho[a];
+    }
+    w.near.assign(w.size(), 1);
+    const std::vector<double> n = w.n;
+    std::function<double(const Vec<2>&)> reference;
+    if (referenced)
+      reference = rho_h;
+    reinitialise_density_near(w, b.sys->grid(), b.sys->water_cells(), b.sys->kernel(), &n,
+                              reference);
+    double worst = 0, top = 0;
+    for (std::size_t a = 0; a < w.size(); ++a) {
+      const double rel = w.rho[a] / n[a] / rho_h(w.x[a]) - 1.0;
+      worst = std::max(worst, std::abs(rel));
+      if (w.x[a][1] > 1.3 - b.dx)
+        top = std::max(top, rel);
+    }
+    (referenced ? referenced_worst : plain_worst) = worst;
+    if (!referenced)
+      plain_top = top;
+  }
+  INFO("largest relative error of rho~: referenced " << referenced_worst << ", plain "
+                                                       << plain_worst << " (top layer "
+                                                       << plain_top << ")");
+  CHECK(referenced_worst < 1e-12);
+  // the plain average makes the top layer denser than the stratified state (the deeper
+  // neighbours): ~ 0.02 x (the support's one-sided centroid offset, a fraction of h)
+  CHECK(plain_top > 1e-4);
+  CHECK(plain_worst > 1e6 * referenced_worst);
 }
 
 TEST_CASE("The drag solver's parameters are checked before any work",
