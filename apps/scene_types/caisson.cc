@@ -290,9 +290,8 @@ public:
                                static_cast<double>(out_soil_),
                                static_cast<double>(system_->mixture->report().iterations)};
     if (a.time > 0) {
-      resistance_rows_.push_back({depth(), a.outer_friction / t, a.inner_friction / t,
-                                  a.blade / t, total,
-                                  a.epwp_time > 0 ? a.epwp_blade / a.epwp_time : NAN});
+      resistance_rows_.push_back({depth(), a.outer_friction / t, a.inner_friction / t, a.blade / t,
+                                  total, a.epwp_time > 0 ? a.epwp_blade / a.epwp_time : NAN});
       last_total_ = total;
     }
     row_.clear();
@@ -366,10 +365,10 @@ public:
             ++count;
           }
         const double mean = count ? sum / static_cast<double>(count) : NAN;
-        const double var =
-            count > 1 ? std::max(0.0, (sum2 - static_cast<double>(count) * mean * mean) /
-                                          static_cast<double>(count - 1))
-                      : NAN;
+        const double var = count > 1
+                               ? std::max(0.0, (sum2 - static_cast<double>(count) * mean * mean) /
+                                                   static_cast<double>(count - 1))
+                               : NAN;
         band[std::string(names[c - 1]) + "_mean"] = mean;
         band[std::string(names[c - 1]) + "_std"] = std::sqrt(var);
         if (c == 4)

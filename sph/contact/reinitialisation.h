@@ -63,8 +63,7 @@ void reinitialise_density_near(Phase& p, const CellGrid<dim>& grid, const CellLi
                                  den += vj * w;
                                });
     if (den > 0)
-      filtered[i] =
-          (n_of ? n_of[i] : 1.0) * ((reference ? reference(p.x[i]) : 0.0) + num / den);
+      filtered[i] = (n_of ? n_of[i] : 1.0) * ((reference ? reference(p.x[i]) : 0.0) + num / den);
   }
   for (std::size_t i = 0; i < p.size(); ++i) {
     p.rho_half[i] += filtered[i] - p.rho[i];

@@ -37,8 +37,7 @@ void counting_sort(const std::vector<Key>& key, std::size_t n_keys, std::vector<
   order.resize(key.size());
   std::vector<int> fill(start.begin(), start.end() - 1);
   for (std::size_t q = 0; q < key.size(); ++q)
-    order[static_cast<std::size_t>(fill[static_cast<std::size_t>(key[q])]++)] =
-        static_cast<int>(q);
+    order[static_cast<std::size_t>(fill[static_cast<std::size_t>(key[q])]++)] = static_cast<int>(q);
 }
 
 } // namespace
@@ -669,6 +668,15 @@ int MixtureModel<dim>::conjugate_gradients(const std::vector<double>& mass, doub
     };
     // For every block: u += alpha p and r -= alpha ap (step > 0) or r = b - ap (first),
     // z = P^-1 r on the block, and the chunks' partial sums of r . z and r . r.
+    // the CG update of unknown k: r = b - ap (first), or u += alpha p and r -= alpha ap
+    const auto step = [&](std::size_t k, bool first) {
+      if (first) {
+        r[k] = b[k] - ap[k];
+      } else {
+        u[k] += alpha * p[k];
+        r[k] -= alpha * ap[k];
+      }
+    };
     // With overlapping blocks (additive Schwarz, z = sum_g R_g^T A_g^-1 R_g r): the update with
     // r . r over the unknowns, every block's product into w, then each unknown adds its places.
     const auto update_and_precondition_overlapping = [&](bool first) {
@@ -678,12 +686,7 @@ int MixtureModel<dim>::conjugate_gradients(const std::vector<double>& mass, doub
         double prr = 0.0;
         const std::size_t end = std::min(n, (c + 1) * unknowns_per_chunk);
         for (std::size_t k = c * unknowns_per_chunk; k < end; ++k) {
-          if (first) {
-            r[k] = b[k] - ap[k];
-          } else {
-            u[k] += alpha * p[k];
-            r[k] -= alpha * ap[k];
-          }
+          step(k, first);
           prr += r[k].squaredNorm();
         }
         part_rr[c] = prr;
@@ -697,18 +700,8 @@ int MixtureModel<dim>::conjugate_gradients(const std::vector<double>& mass, doub
         y.resize(s);
         for (std::size_t i = 0; i < s; ++i)
           y[i] = r[static_cast<std::size_t>(block_member_[begin + i])];
-        for (std::size_t i = 0; i < s; ++i) {
-          const double* row = inv + i * s;
-          Vec<dim> v = Vec<dim>::Zero(), v1 = v;
-          std::size_t q = 0;
-          for (; q + 1 < s; q += 2) {
-            v += row[q] * y[q];
-            v1 += row[q + 1] * y[q + 1];
-          }
-          if (q < s)
-            v += row[q] * y[q];
-          w[begin + i] = v + v1;
-        }
+        for (std::size_t i = 0; i < s; ++i)
+          w[begin + i] = dense_row_product(inv + i * s, y, s);
       }
 #pragma omp for schedule(static)
       for (long cc = 0; cc < ncc; ++cc) {
@@ -742,26 +735,12 @@ int MixtureModel<dim>::conjugate_gradients(const std::vector<double>& mass, doub
           y.resize(s);
           for (std::size_t i = 0; i < s; ++i) {
             const auto k = static_cast<std::size_t>(block_member_[begin + i]);
-            if (first) {
-              r[k] = b[k] - ap[k];
-            } else {
-              u[k] += alpha * p[k];
-              r[k] -= alpha * ap[k];
-            }
+            step(k, first);
             y[i] = r[k];
           }
           // z = A_g^-1 r on the block (the stored inverse, symmetric)
           for (std::size_t i = 0; i < s; ++i) {
-            const double* row = inv + i * s;
-            Vec<dim> v = Vec<dim>::Zero(), v1 = v; // two partial sums (latency, as in drag_row)
-            std::size_t q = 0;
-            for (; q + 1 < s; q += 2) {
-              v += row[q] * y[q];
-              v1 += row[q + 1] * y[q + 1];
-            }
-            if (q < s)
-              v += row[q] * y[q];
-            v += v1;
+            const Vec<dim> v = dense_row_product(inv + i * s, y, s);
             const auto k = static_cast<std::size_t>(block_member_[begin + i]);
             z[k] = v;
             prz += y[i].dot(v);

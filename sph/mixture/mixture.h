@@ -195,6 +195,20 @@ private:
       s0 += w[e] * x[static_cast<std::size_t>(index[e])];
     return (s0 + s1) + (s2 + s3);
   }
+  /// sum_q row[q] y[q] over q < s (one row of a block's dense inverse times the block's
+  /// vector), in two partial sums for the same reason as gather_sum.
+  static Vec<dim> dense_row_product(const double* row, const std::vector<Vec<dim>>& y,
+                                    std::size_t s) {
+    Vec<dim> v = Vec<dim>::Zero(), v1 = v;
+    std::size_t q = 0;
+    for (; q + 1 < s; q += 2) {
+      v += row[q] * y[q];
+      v1 += row[q + 1] * y[q + 1];
+    }
+    if (q < s)
+      v += row[q] * y[q];
+    return v + v1;
+  }
   /// Groups the unknowns into blocks and factorises each block of M + kick B^T D B.
   void build_block_preconditioner(const SoilPhase<dim>& soil, const WaterPhase<dim>& water,
                                   const std::vector<double>& mass, double kick);

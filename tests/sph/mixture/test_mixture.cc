@@ -379,9 +379,8 @@ TEST_CASE("Eq 23 keeps the hydrostatic state next to the free surface", "[sph][m
     if (!referenced)
       plain_top = top;
   }
-  INFO("largest relative error of rho~: referenced " << referenced_worst << ", plain "
-                                                       << plain_worst << " (top layer "
-                                                       << plain_top << ")");
+  INFO("largest relative error of rho~: referenced "
+       << referenced_worst << ", plain " << plain_worst << " (top layer " << plain_top << ")");
   CHECK(referenced_worst < 1e-12);
   // the plain average makes the top layer denser than the stratified state (the deeper
   // neighbours): ~ 0.02 x (the support's one-sided centroid offset, a fraction of h)
