@@ -58,6 +58,11 @@ struct ContactSurface {
   std::vector<double> velocities;       ///< v_i, dim per vertex [m/s]
   std::vector<double> normals;          ///< outward unit normal, dim per segment
   std::vector<int> segment_boundary_id; ///< boundary id of each segment (from the polyline)
+  /// The largest speed of a motion of the surface that `velocities` leave out [m/s]: the FE
+  /// wall's deformation rate when the contact predicts with the frame's velocity only
+  /// (Structure/FE/contact_velocity = frame).  The contact's time-step criterion adds it, so a
+  /// surface that moves fast (a chattering or unstable wall) still limits the step.
+  double hidden_speed = 0.0;
 
   std::size_t n_vertices() const { return vertices.size() / 2; }
   std::size_t n_segments() const {

@@ -51,6 +51,22 @@ struct FemStructure::Impl {
   long n_outputs = 0;
   CsvWriter sections_csv;
   std::string sections_path;
+  std::vector<double> zero_rate; ///< the surface rate of contact_velocity = frame
+
+  /// The surface the particles see: the deformed wall, moving with the frame's velocity
+  /// (contact_velocity = frame) or with the FE nodal velocities added (full).  d.rate stays the
+  /// wall's own state (checkpoints, outputs) either way.
+  void update_surface(ContactSurface& surface) {
+    const bool full = parameters.contact_velocity == "full";
+    if (!full)
+      zero_rate.assign(rate.size(), 0.0);
+    displacement_mapping->update(u, full ? rate : zero_rate, frame.motion(), surface);
+    double speed = 0.0;
+    if (!full)
+      for (std::size_t k = 0; k + 1 < rate.size(); k += 2)
+        speed = std::max(speed, std::hypot(rate[k], rate[k + 1]));
+    surface.hidden_speed = speed;
+  }
 };
 
 FemStructure::FemStructure(const FemStructureParameters& parameters,
@@ -100,7 +116,7 @@ FemStructure::FemStructure(const FemStructureParameters& parameters,
   for (int k = 1; k * parameters.section_spacing < geometry.height * (1 - 1e-9); ++k)
     d.section_heights.push_back(k * parameters.section_spacing);
 
-  d.displacement_mapping->update(d.u, d.rate, d.frame.motion(), surface_);
+  d.update_surface(surface_);
 }
 
 FemStructure::~FemStructure() = default;
@@ -175,7 +191,7 @@ void FemStructure::advance(const double t, const double dt) {
     ++d.n_solves;
     d.last_solve_time = d.frame.time();
   }
-  d.displacement_mapping->update(d.u, d.rate, d.frame.motion(), surface_);
+  d.update_surface(surface_);
 }
 
 std::vector<std::pair<std::string, double>> FemStructure::figures() const {
@@ -266,7 +282,7 @@ void FemStructure::load_state(const StateArchive& archive, const std::string& pr
   d.elastic->set_solution_values(archive.array(prefix + "solution"));
   d.elastic->set_dynamic_state_values(archive.array(prefix + "dynamic_state"));
   d.n_outputs = archive.count(prefix + "n_outputs");
-  d.displacement_mapping->update(d.u, d.rate, d.frame.motion(), surface_);
+  d.update_surface(surface_);
 }
 
 } // namespace caisson::coupling

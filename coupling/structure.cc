@@ -147,6 +147,11 @@ void FemStructureParameters::declare(ParameterVisitor& v) {
          "tau of the surface's relaxation towards the static FE solution, tau du/dt = "
          "u_static - u (0: the surface takes the static solution at once; see coupling/"
          "structure.h)");
+  v.choice("contact_velocity", contact_velocity, {"frame", "full"},
+           "surface velocity of the contact's prediction (eqs 20-22): the frame's rigid "
+           "velocity (frame; the deformation enters through the surface position) or with the "
+           "FE nodal velocities added (full; the explicit coupling of the nodal velocities "
+           "into the penalty is unstable at the light blade tip, see coupling/structure.h)");
 }
 
 void FemStructureParameters::check(const std::string& section) const {

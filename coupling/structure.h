@@ -138,6 +138,18 @@ struct FemStructureParameters {
   /// omega dt / 2: 0.5% for omega dt = 0.025, the caisson wall's first mode).  Measured: rigid
   /// against E = 3e13 Pa differ by 1.0% in the total resistance with gamma = 0.6, 0.2% with 0.9.
   double newmark_gamma = 0.9;
+  /// The surface velocity the particles' contact (eqs 20-22) predicts with: "frame" (default),
+  /// the frame's rigid velocity, the wall's deformation entering through the surface position
+  /// only; "full": the FE nodal velocities added.  With "full" the explicit (staggered) contact
+  /// feeds the wall's Newmark velocity, ~ (gamma / beta) / dt times each step's displacement,
+  /// back into the next step's penalty: where one particle's penalty 2 m / dt^2 meets the few
+  /// hundred kg of the sharp blade tip's nodes the loop gain exceeds 1.  Measured at the default
+  /// caisson (concrete, 2.4 m particles): the wall's interface chattered at 0.2-0.4 m/s mean
+  /// (up to 4 m/s) with "full", and with a hoop-stiffened wall (Structure/hoop_radius = 41.4)
+  /// the tip force grew 3-fold per step at 31.9 m until the run stopped; "frame" from the same
+  /// state ran to the end (docs/caisson.md).  Departure from a fully consistent contact; the
+  /// wall's deformation rate (mm/s) is small against the frame's 1 m/s.
+  std::string contact_velocity = "frame";
 
   /// Declares (or reads) every entry; the caller enters the section.
   void declare(ParameterVisitor& v);

@@ -53,8 +53,11 @@ const ElasticParameters& checked(const ElasticParameters& p) {
 template <int dim>
 class StressPostprocessor : public DataPostprocessor<dim> {
 public:
-  explicit StressPostprocessor(const LameConstants& lame)
-      : lame_(lame) {}
+  /// hoop_modulus: E / R of the shaft's ring (0 without): its hoop stress E u_x / R is added
+  /// to sigma_zz, the out-of-plane (hoop) stress.
+  StressPostprocessor(const LameConstants& lame, double hoop_modulus)
+      : lame_(lame)
+      , hoop_modulus_(hoop_modulus) {}
 
   void evaluate_vector_field(const DataPostprocessorInputs::Vector<dim>& input,
                              std::vector<Vector<double>>& computed) const override {
@@ -65,7 +68,9 @@ public:
           strain[i][j] =
               0.5 * (input.solution_gradients[p][i][j] + input.solution_gradients[p][j][i]);
       const SymmetricTensor<2, dim> stress = get_stress(strain, lame_);
-      const double sigma_zz = dim == 2 ? lame_.lambda_zz * trace(strain) : 0.0;
+      const double sigma_zz =
+          dim == 2 ? lame_.lambda_zz * trace(strain) + hoop_modulus_ * input.solution_values[p](0)
+                   : 0.0;
       unsigned int k = 0;
       for (unsigned int i = 0; i < dim; ++i)
         computed[p](k++) = stress[i][i];
@@ -98,10 +103,11 @@ public:
         get_names().size(), DataComponentInterpretation::component_is_scalar);
   }
 
-  UpdateFlags get_needed_update_flags() const override { return update_gradients; }
+  UpdateFlags get_needed_update_flags() const override { return update_gradients | update_values; }
 
 private:
   LameConstants lame_;
+  double hoop_modulus_ = 0;
 };
 
 /// One face of the coupling boundary as gathered from every process: its owner, the walk
@@ -488,6 +494,7 @@ void ElasticStructure<dim>::assemble_system() {
   Vector<double> cell_rhs(dofs_per_cell);
   std::vector<types::global_dof_index> local_dof_indices(dofs_per_cell);
   const double lambda = lame_.lambda, mu = lame_.mu, rho = parameters_.density;
+  const double hoop = hoop_stiffness();
 
   for (const auto& cell : dof_handler_.active_cell_iterators()) {
     if (!cell->is_locally_owned())
@@ -510,6 +517,11 @@ void ElasticStructure<dim>::assemble_system() {
                     ? (fe_values.shape_grad(i, q) * fe_values.shape_grad(j, q) * mu)
                     : 0.0)) *
               fe_values.JxW(q);
+        // the shaft's ring: an elastic foundation E / R^2 on the x (radial) displacement
+        if (hoop > 0 && component_i == 0 && component_j == 0)
+          for (unsigned int q = 0; q < n_q; ++q)
+            cell_matrix(i, j) +=
+                hoop * fe_values.shape_value(i, q) * fe_values.shape_value(j, q) * fe_values.JxW(q);
       }
       for (unsigned int q = 0; q < n_q; ++q)
         cell_rhs(i) += fe_values.shape_value(i, q) * rho * gravity_[component_i] * fe_values.JxW(q);
@@ -694,11 +706,13 @@ ElasticStructure<dim>::owned_copy(const TrilinosWrappers::MPI::Vector& ghosted) 
 template <int dim>
 void ElasticStructure<dim>::start_dynamics(const double beta, const double gamma) {
   AssertThrow(assembled_, ExcMessage("Call assemble_system() before start_dynamics()."));
-  if (!(gamma >= 0.5) || !(beta >= 0.25 * (gamma + 0.5) * (gamma + 0.5) - 1e-12) || beta > 0.5)
+  // Unconditional stability needs 2 beta >= gamma >= 1/2; beta >= (gamma + 1/2)^2 / 4 (which
+  // implies 2 beta >= gamma) also damps the highest modes.
+  if (!(gamma >= 0.5) || !(beta >= 0.25 * (gamma + 0.5) * (gamma + 0.5) - 1e-12))
     throw InputError("Newmark parameters beta = " + format_real(beta) +
                      ", gamma = " + format_real(gamma) +
-                     " are not unconditionally stable: need gamma >= 1/2 and (gamma + 1/2)^2 / 4 "
-                     "<= beta <= 1/2.");
+                     " are not unconditionally stable with high-frequency damping: need gamma >= "
+                     "1/2 and beta >= (gamma + 1/2)^2 / 4.");
   if (parameters_.solver != "direct")
     throw InputError("Structure dynamics needs Structure/solver = direct (got '" +
                      parameters_.solver + "').");
@@ -922,6 +936,8 @@ Tensor<1, dim> ElasticStructure<dim>::reaction_force(const types::boundary_id id
                           update_values | update_gradients | update_JxW_values);
   const FEValuesExtractors::Vector displacement(0);
   std::vector<SymmetricTensor<2, dim>> strains(quadrature.size());
+  std::vector<Tensor<1, dim>> displacements(quadrature.size());
+  const double hoop = hoop_stiffness();
   std::vector<types::global_dof_index> dofs(fe_.n_dofs_per_cell());
   std::set<types::global_dof_index> counted; // the traction load of each owned DoF once
   Tensor<1, dim> reaction;
@@ -930,6 +946,8 @@ Tensor<1, dim> ElasticStructure<dim>::reaction_force(const types::boundary_id id
       continue;
     fe_values.reinit(cell);
     fe_values[displacement].get_function_symmetric_gradients(solution_, strains);
+    if (hoop > 0)
+      fe_values[displacement].get_function_values(solution_, displacements);
     cell->get_dof_indices(dofs);
     for (unsigned int i = 0; i < dofs.size(); ++i) {
       if (on_boundary.count(dofs[i]) == 0)
@@ -941,6 +959,8 @@ Tensor<1, dim> ElasticStructure<dim>::reaction_force(const types::boundary_id id
         double stress_grad = 0;
         for (unsigned int d = 0; d < dim; ++d)
           stress_grad += stress[c][d] * fe_values.shape_grad(i, q)[d];
+        if (hoop > 0 && c == 0) // the ring's force on the DoF belongs to the residual
+          stress_grad += hoop * displacements[q][0] * fe_values.shape_value(i, q);
         r += (stress_grad - parameters_.density * gravity_[c] * fe_values.shape_value(i, q)) *
              fe_values.JxW(q);
       }
@@ -1074,17 +1094,22 @@ template <int dim>
 double ElasticStructure<dim>::max_von_mises_stress() const {
   AssertThrow(assembled_, ExcMessage("Call assemble_system() and solve() first."));
   const QGauss<dim> quadrature(fe_.degree + 1);
-  FEValues<dim> fe_values(mapping_, fe_, quadrature, update_gradients);
+  FEValues<dim> fe_values(mapping_, fe_, quadrature, update_gradients | update_values);
   std::vector<SymmetricTensor<2, dim>> strains(quadrature.size());
+  std::vector<Tensor<1, dim>> displacements(quadrature.size());
+  const double hoop_modulus = hoop_stiffness() * parameters_.hoop_radius; // E / R, or 0
   double largest = 0;
   for (const auto& cell : dof_handler_.active_cell_iterators()) {
     if (!cell->is_locally_owned())
       continue;
     fe_values.reinit(cell);
     fe_values[FEValuesExtractors::Vector(0)].get_function_symmetric_gradients(solution_, strains);
-    for (const auto& strain : strains) {
-      const double sigma_zz = dim == 2 ? lame_.lambda_zz * trace(strain) : 0.0;
-      largest = std::max(largest, von_mises_stress(get_stress(strain, lame_), sigma_zz));
+    fe_values[FEValuesExtractors::Vector(0)].get_function_values(solution_, displacements);
+    for (unsigned int q = 0; q < strains.size(); ++q) {
+      // the out-of-plane stress: plane strain's, plus the ring's hoop stress E u_x / R
+      const double sigma_zz =
+          dim == 2 ? lame_.lambda_zz * trace(strains[q]) + hoop_modulus * displacements[q][0] : 0.0;
+      largest = std::max(largest, von_mises_stress(get_stress(strains[q], lame_), sigma_zz));
     }
   }
   return Utilities::MPI::max(largest, mpi_communicator_);
@@ -1104,7 +1129,7 @@ void ElasticStructure<dim>::output_results(const std::string& dir, const unsigne
                            DataOut<dim>::type_dof_data,
                            std::vector<DataComponentInterpretation::DataComponentInterpretation>(
                                dim, DataComponentInterpretation::component_is_part_of_vector));
-  const StressPostprocessor<dim> stress(lame_);
+  const StressPostprocessor<dim> stress(lame_, hoop_stiffness() * parameters_.hoop_radius);
   data_out.add_data_vector(solution_, stress);
   Vector<float> subdomain(triangulation_.n_active_cells());
   for (auto& s : subdomain)

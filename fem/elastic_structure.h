@@ -42,7 +42,10 @@
 /// ## Conventions
 /// Plane strain (default) or plane stress (ElasticParameters::plane).  Stress components are
 /// Cauchy stresses, tension positive; in plane strain sigma_zz = lambda (eps_xx + eps_yy), in
-/// plane stress sigma_zz = 0; the von Mises stress includes sigma_zz.
+/// plane stress sigma_zz = 0; the von Mises stress includes sigma_zz.  With
+/// ElasticParameters::hoop_radius R > 0 the section is one of a circular shaft: an elastic
+/// foundation E / R^2 per unit volume acts on u_x (the ring's hoop force), and the out-of-plane
+/// stress sigma_zz (the hoop direction) adds the ring's hoop stress E u_x / R.
 
 #include <deal.II/base/function.h>
 #include <deal.II/base/mpi.h>
@@ -247,6 +250,14 @@ public:
   const dealii::Mapping<dim>& mapping() const { return mapping_; }
   /// The Lamé constants of the material.
   const LameConstants& lame() const { return lame_; }
+  /// The ring's foundation modulus E / R^2 per unit volume on the x displacement [Pa/m^2]
+  /// (ElasticParameters::hoop_radius; 0 without a ring).  It is part of the stiffness matrix,
+  /// hence of strain_energy() (which then includes the ring's hoop energy) and of
+  /// reaction_force()'s residual.
+  double hoop_stiffness() const {
+    const double R = parameters_.hoop_radius;
+    return R > 0 ? parameters_.youngs_modulus / (R * R) : 0.0;
+  }
   /// The parameters.
   const ElasticParameters& parameters() const { return parameters_; }
   /// The number of degrees of freedom.

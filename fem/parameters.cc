@@ -84,6 +84,10 @@ void ElasticParameters::declare(ParameterVisitor& v) {
            "an ML algebraic multigrid preconditioner built once)");
   v.real("solver_tolerance", solver_tolerance, "-", Range::open(0.0, 1.0),
          "relative residual at which cg_amg stops");
+  v.real("hoop_radius", hoop_radius, "m", Range::non_negative(),
+         "mean radius R of a circular shaft whose section the 2D model is: its hoop (ring) "
+         "stiffness E / R^2 per unit volume resists the x (radial) displacement (thin-shell "
+         "ring; the symmetry plane x = 0 is the shaft's axis); 0: none, a plane-strain strip");
 }
 
 void ElasticParameters::check(const std::string& section) const {

@@ -28,6 +28,14 @@ struct ElasticParameters {
   std::string plane = "strain";          ///< 2D assumption: "strain" or "stress".
   std::string solver = "direct";         ///< "direct" (Amesos KLU) or "cg_amg" (CG + ML AMG).
   double solver_tolerance = 1e-12;       ///< relative residual of "cg_amg", (0, 1).
+  /// Mean radius R [m] of a circular shaft whose section the 2D model is, [0, inf); 0: none (a
+  /// plane-strain strip).  With R > 0 the hoop (ring) action of the shaft resists the radial
+  /// displacement, taken as the x component (the half model's symmetry plane x = 0 is the
+  /// shaft's axis): an elastic foundation of E / R^2 per unit volume, i.e. E t / R^2 per unit
+  /// wall area, the thin-shell ring stiffness (the Poisson coupling of the hoop strain into the
+  /// section is neglected).  With the plane-strain bending stiffness this is the classical
+  /// axisymmetric cylindrical-shell equation D w_(4) + (E t / R^2) w = p.
+  double hoop_radius = 0.0;
 
   /// Declares (or reads, depending on the visitor) every entry; the caller enters the section.
   void declare(ParameterVisitor& v);

@@ -149,6 +149,7 @@ double ContactModel<dim>::time_step_limit() const {
   double vmax = 0;
   for (std::size_t k = 0; k + 1 < surface_.velocities.size(); k += 2)
     vmax = std::max(vmax, std::hypot(surface_.velocities[k], surface_.velocities[k + 1]));
+  vmax += surface_.hidden_speed; // an upper bound of the surface's full speed
   return vmax > 0 ? params_.step_factor * d0_ / vmax : std::numeric_limits<double>::infinity();
 }
 

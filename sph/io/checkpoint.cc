@@ -136,6 +136,7 @@ void write_checkpoint(const std::string& path, ParticleSystem<dim>& system,
       write_array(g, "velocities", c.velocities);
       write_array(g, "normals", c.normals);
       write_array(g, "segment_boundary_id", c.segment_boundary_id);
+      write_attribute(g, "hidden_speed", c.hidden_speed);
     }
     const Hdf5Handle g = f.create_group("state");
     for (const auto& [name, values] : state.reals())
@@ -189,6 +190,10 @@ void read_checkpoint(const std::string& path, ParticleSystem<dim>& system, State
     read_array(g, "velocities", c.velocities);
     read_array(g, "normals", c.normals);
     read_array(g, "segment_boundary_id", c.segment_boundary_id);
+    // absent from checkpoints written before Structure/FE/contact_velocity (the surface then
+    // carried its full velocity)
+    if (H5Aexists(g.id(), "hidden_speed") > 0)
+      c.hidden_speed = read_attribute(g, "hidden_speed");
     system.set_structure_surface(c);
   }
   state = StateArchive();

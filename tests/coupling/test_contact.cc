@@ -95,3 +95,28 @@ TEST_CASE("Pairs across the structure are blocked", "[coupling][contact]") {
   fine.set_polygon(v, 1e-9);
   CHECK(fine.polygon().size() == 4);
 }
+
+TEST_CASE("The contact's time step sees the surface's hidden (deformation) speed",
+          "[coupling][contact]") {
+  // dt <= step_factor d0 / (max |v_vertex| + hidden_speed): an FE wall whose contact predicts
+  // with the frame's velocity only (Structure/FE/contact_velocity = frame) still limits the
+  // step by its deformation speed, so a chattering or unstable wall stops the run by name.
+  const double dx = 0.1;
+  ContactParameters cp;
+  ContactModel<2> contact(cp, dx, 2.6 * dx);
+  coupling::RigidPolygon box({0, 0, 1, 0, 1, 1, 0, 1}, dx / 2, [](double) {
+    return std::array<double, 2>{0.0, -1.0};
+  });
+  ContactSurface s = box.surface();
+  contact.set_surface(s);
+  const double d0 = cp.distance * dx;
+  CHECK(contact.time_step_limit() == Approx(cp.step_factor * d0 / 1.0).epsilon(1e-12));
+  s.hidden_speed = 3.0;
+  contact.set_surface(s);
+  CHECK(contact.time_step_limit() == Approx(cp.step_factor * d0 / 4.0).epsilon(1e-12));
+  // a structure at rest with a deforming surface is limited too
+  for (auto& v : s.velocities)
+    v = 0.0;
+  contact.set_surface(s);
+  CHECK(contact.time_step_limit() == Approx(cp.step_factor * d0 / 3.0).epsilon(1e-12));
+}

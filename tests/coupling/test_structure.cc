@@ -433,7 +433,11 @@ TEST_CASE("rigid structure: contact resultant and surface", "[coupling][structur
 TEST_CASE("FE structure: equilibrium, surface and motion", "[coupling][structure][fem]") {
   const fem::CaissonWallGeometry g;
   const fem::ElasticParameters e;
-  FemStructure s(quasi_static(), e, g, FrameMotionParameters{}, 0.2);
+  FemStructureParameters full = quasi_static();
+  full.contact_velocity = "full"; // the surface velocity with the FE rate (checked below)
+  FemStructure s(full, e, g, FrameMotionParameters{}, 0.2);
+  // the default (contact_velocity = frame): the same surface, moving with the frame only
+  FemStructure s_frame(quasi_static(), e, g, FrameMotionParameters{}, 0.2);
   const fem::ElasticStructure<2>& fe = s.elastic_structure();
   CHECK(s.kind() == "fem");
   CHECK(s.n_solves() == 1);
@@ -443,10 +447,18 @@ TEST_CASE("FE structure: equilibrium, surface and motion", "[coupling][structure
   const double p = 1e5;
   outer_face_pressure(s, g, p, 200, points, forces);
   s.set_contact_forces(points, forces);
+  s_frame.set_contact_forces(points, forces);
   const std::array<double, 2> tip0 = s.reference_point(); // the moment's point: the tip now
   const double dt = 1e-3;
   s.advance(0, dt);
+  s_frame.advance(0, dt);
   CHECK(s.n_solves() == 2);
+  // contact_velocity = frame: the same deformed vertices, the frame's velocity (0, -1 m/s)
+  CHECK(s_frame.surface().vertices == s.surface().vertices);
+  for (std::size_t k = 0; k < s_frame.surface().velocities.size(); k += 2) {
+    CHECK(s_frame.surface().velocities[k] == 0.0);
+    CHECK(s_frame.surface().velocities[k + 1] == Approx(-1.0).epsilon(1e-14));
+  }
 
   // Equilibrium: reaction at the held top + contact load + self-weight = 0.  The mapping keeps
   // the load's force to round-off and the direct solve leaves ~1e-14 relative (tests/fem);
@@ -586,6 +598,7 @@ TEST_CASE("FE structure: sub-cycling holds the displacement between solves",
     FemStructureParameters sub = quasi_static();
     sub.solve_every = 2;
     sub.average_loads = average;
+    sub.contact_velocity = "full"; // the surface velocity carries the rate checked below
     FemStructure s(sub, e, g, m, 0.2);
     std::vector<std::vector<double>> x_after, v_after;
     double t = 0;

@@ -502,6 +502,64 @@ TEST_CASE("clamped plate strip under uniform pressure", "[fem][plate]") {
   CHECK(w == Approx(w_plate).epsilon(0.02));
 }
 
+TEST_CASE("ring stiffness: a clamped shaft under external pressure is the classical shell",
+          "[fem][hoop]") {
+  // A vertical strip x in [R - t/2, R + t/2], y in [0, L], the section of a circular shaft of
+  // mean radius R (ElasticParameters::hoop_radius), clamped at its top y = L and free at y = 0,
+  // uniform pressure p on its outer face.  Thin-shell theory (D w'''' + (E t / R^2) w = p, D
+  // = E t^3 / (12 (1 - nu^2)), the plane-strain bending stiffness): with s = L - y,
+  //   w(s) = w_inf (1 - exp(-beta s) (cos beta s + sin beta s)),  w_inf = p R^2 / (E t),
+  //   beta^4 = 3 (1 - nu^2) / (R t)^2, and the clamp carries the shear p / beta;
+  // the free end needs no bending (w_inf satisfies M = V = 0 there), beta L = 16.
+  // Departures of the 2D continuum from the shell, at t / R = 0.025 and beta t = 0.2: shear
+  // deformation (Timoshenko: D beta^2 / (kappa G t) = 1.1%) near the clamp, through-thickness
+  // compression ~ (t / R)^2 of w_inf.  Bounds: w_inf 1%, the boundary layer 2% of w_inf, the
+  // clamp's shear 3% (at t = 1 m, beta t = 0.29, the boundary layer was off by 2.2% and the
+  // shear by 2.8%, the size of the shear-deformation term there).  The plane-strain modulus in
+  // the ring (E / (1 - nu^2): +10% in w_inf) or a ring on the wrong component would fail them.
+  const double R = 20.0, t = 0.5, L = 40.0, E = 2e9, nu = 0.3, p = 1e4;
+  dealii::parallel::distributed::Triangulation<2> tria(MPI_COMM_WORLD);
+  // colorize: x = min id 0, x = max id 1, y = min id 2, y = max id 3
+  dealii::GridGenerator::subdivided_hyper_rectangle(tria, {2, 160}, Point<2>(R - t / 2, 0),
+                                                    Point<2>(R + t / 2, L), true);
+  ElasticParameters prm;
+  prm.youngs_modulus = E;
+  prm.poisson_ratio = nu;
+  prm.density = 0;
+  prm.hoop_radius = R;
+  ElasticStructure<2> s(tria, prm, {1});
+  s.add_dirichlet_boundary(3);
+  s.setup_system();
+  s.assemble_system();
+  CHECK(s.hoop_stiffness() == Approx(E / (R * R)).epsilon(1e-14));
+  const InterfaceQuadrature& q = s.interface_quadrature();
+  std::vector<double> tractions(2 * q.size(), 0.0);
+  for (std::size_t k = 0; k < q.size(); ++k)
+    tractions[2 * k] = -p; // pushes the wall towards the axis
+  s.set_interface_tractions(tractions);
+  s.solve();
+  const double w_inf = p * R * R / (E * t);
+  const double beta = std::pow(3 * (1 - nu * nu) / (R * R * t * t), 0.25);
+  const auto shell = [&](double depth) {
+    return w_inf *
+           (1 - std::exp(-beta * depth) * (std::cos(beta * depth) + std::sin(beta * depth)));
+  };
+  const double w_far = -s.point_displacement(Point<2>(R, L / 2))[0];
+  INFO("w(L/2) " << w_far << ", w_inf " << w_inf << ", ratio " << w_far / w_inf);
+  CHECK(std::abs(w_far - w_inf) < 0.01 * w_inf);
+  double worst = 0;
+  for (const double depth : {0.5 / beta, 1 / beta, 1.5 / beta, 2 / beta, 3 / beta}) {
+    const double w = -s.point_displacement(Point<2>(R, L - depth))[0];
+    INFO("beta s = " << beta * depth << ": w " << w << ", shell " << shell(depth));
+    worst = std::max(worst, std::abs(w - shell(depth)) / w_inf);
+    CHECK(std::abs(w - shell(depth)) < 0.02 * w_inf);
+  }
+  const Tensor<1, 2> reaction = s.reaction_force(3);
+  INFO("clamp shear " << reaction[0] << ", shell p / beta " << p / beta << "; worst w " << worst);
+  CHECK(reaction[0] == Approx(p / beta).epsilon(0.03));
+  CHECK(std::abs(reaction[1]) < 1e-6 * p * L);
+}
+
 // ---------------------------------------------------------------------------------------------
 TEST_CASE("output: VTU per step and a PVD index", "[fem][output]") {
   WallModel wall;
@@ -606,6 +664,11 @@ TEST_CASE("the structure rejects bad parameters", "[fem][parameters]") {
   REQUIRE_THROWS_WITH(ElasticStructure<2>(tria, p, {1}),
                       "The gravity vector has 3 components; the structure is 2-dimensional "
                       "and needs 2.");
+  p = ElasticParameters();
+  p.hoop_radius = -1;
+  REQUIRE_THROWS_WITH(ElasticStructure<2>(tria, p, {1}),
+                      "Parameter 'Structure/hoop_radius' = -1 is out of the allowed range "
+                      "[0, inf) [m].");
   REQUIRE_THROWS_AS(make_cantilever(tria, -1, 1, 4, 2), InputError);
   CaissonWallGeometry g;
   g.cell_size = 0;

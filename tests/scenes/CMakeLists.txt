@@ -214,6 +214,7 @@ caisson_scene_test(stability_caisson_stiff_soil caisson.prm
 # with a very stiff FE caisson (E = 3e13 Pa, Newmark dynamics, gamma = 0.9), resistances
 # averaged over the whole 2 m.  Measured 2026-12-15: EPWP under the blade 0.003% apart, total
 # resistance 0.036% (with the hydrostatic-referenced eq 23: 0.002% and 0.004%, EPWP 1.3 kPa;
+# and with Structure/FE/contact_velocity = frame: 0.0018% and 0.0026%;
 # with the apparent-density eq 23 of the first version: 0.06% and 0.21%;
 # with gamma = 0.6: 0.73% and 1.0%; quasi-static FE: 0.72% and 1.25%: the wall's unresolved
 # high modes, excited by the impulsive contact forces, feed their velocity into the contact).
@@ -238,15 +239,16 @@ foreach(s ${CAISSON_MODE_CASE})
   list(APPEND CAISSON_SMALL_ARGS --set ${s})
 endforeach()
 # A soft FE caisson (E = 3e7 Pa, 24 m wall) stops with a message naming the cause (issue 5:
-# bounded or a clear stop).  Measured 2026-12-15: with the eq 23 re-initialisation on the
-# intrinsic density it stops at 0.97 s (the soft wall's vertex speed grows until the contact
-# step is 6.7e-6 s, then a water particle is crushed, rho/rho0 = 5.06); with the apparent-density
-# re-initialisation of the first version it completed (tip deflection 0.37 m).  The quasi-static
-# soft wall stops as well (below).  Concrete (E = 3e10 Pa) with the dynamic wall runs to the end:
-# 7% from the rigid total resistance (tip 5.6 mm; no reference says how much a 5 mm deflection
-# should change the resistance: a regression bound, 10%); EPWP under the blade 2.5% from the
-# rigid one (bound 5%): with the hydrostatic-referenced eq 23 it is ~1.3 kPa at 2 m, so 2.5% is
-# 35 Pa (with the plain eq 23 it was ~37 kPa, mostly offset, and 0.9% apart).
+# bounded or a clear stop).  Measured 2026-12-15: with the contact predicting against the
+# frame's velocity (Structure/FE/contact_velocity = frame, the default) it stops at 1.65 s: the
+# soft wall flaps (tip 7 m, far outside the small-displacement model) and throws 1% of the soil
+# out of the model.  (With contact_velocity = full it stopped at 0.97 s: the wall's vertex speed
+# grew until the contact step was 6.7e-6 s, then a water particle was crushed.)  The
+# quasi-static soft wall stops as well (below).  Concrete (E = 3e10 Pa) with the dynamic wall
+# runs to the end: 0.87% from the rigid total resistance (tip 24 mm; no reference says how much
+# that deflection should change the resistance: a regression bound, 3%; with contact_velocity
+# = full it was 7%, bound 10%); EPWP under the blade 2.0% from the rigid one (bound 5%): with
+# the hydrostatic-referenced eq 23 it is ~1.3 kPa at 2 m, so 2% is 27 Pa.
 caisson_input_test(stability:caisson_soft_fem 3 "Unstable"
   ${CAISSON_SCENES}/caisson.prm ${CAISSON_SMALL_ARGS} --set Structure/kind=fem
   --set Structure/youngs_modulus=3e7 --output ${CAISSON_TEST_OUT}/soft_fem_dynamic)
@@ -257,7 +259,7 @@ caisson_scene_test(caisson_mode_fem_concrete caisson.prm
 add_test(NAME caisson_rigid_vs_fem_concrete:compare
          COMMAND ${CAISSON_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/compare_runs.py
                  ${CAISSON_TEST_OUT}/caisson_mode_rigid ${CAISSON_TEST_OUT}/caisson_mode_fem_concrete
-                 reports.d2m.epwp_blade:0.05 reports.d2m.total_resistance:0.10)
+                 reports.d2m.epwp_blade:0.05 reports.d2m.total_resistance:0.03)
 set_tests_properties(caisson_rigid_vs_fem_concrete:compare PROPERTIES
                      FIXTURES_REQUIRED "caisson_mode_rigid;caisson_mode_fem_concrete"
                      LABELS validation)
