@@ -859,3 +859,18 @@ TEST_CASE("dynamics: Newmark conserves energy and the cantilever swings at its f
   CHECK(du < 1e-10 * nu);
   CHECK(dv < 1e-10 * nv);
 }
+
+TEST_CASE("dynamics: every damped Newmark pair of the declared gamma range is accepted",
+          "[fem][dynamics][parameters]") {
+  // Structure/FE/newmark_gamma is declared on [0.5, 1] with beta = (gamma + 1/2)^2 / 4; gamma = 1
+  // gives beta = 0.5625, unconditionally stable (2 beta >= gamma), which an old upper bound
+  // beta <= 1/2 refused.  A pair below the damped bound is refused by name.
+  DynamicCantilever c;
+  c.s->solve();
+  CHECK_NOTHROW(c.s->start_dynamics(0.5625, 1.0));
+  DynamicCantilever d;
+  d.s->solve();
+  CHECK_THROWS_WITH(d.s->start_dynamics(0.2, 0.6),
+                    Catch::Contains("beta = 0.2, gamma = 0.6") &&
+                        Catch::Contains("beta >= (gamma + 1/2)^2 / 4"));
+}
