@@ -1097,14 +1097,15 @@ double ElasticStructure<dim>::max_von_mises_stress() const {
   FEValues<dim> fe_values(mapping_, fe_, quadrature, update_gradients | update_values);
   std::vector<SymmetricTensor<2, dim>> strains(quadrature.size());
   std::vector<Tensor<1, dim>> displacements(quadrature.size());
-  const double hoop_modulus = hoop_stiffness() * parameters_.hoop_radius; // E / R, or 0
+  const double hoop_modulus = this->hoop_modulus();
   double largest = 0;
   for (const auto& cell : dof_handler_.active_cell_iterators()) {
     if (!cell->is_locally_owned())
       continue;
     fe_values.reinit(cell);
     fe_values[FEValuesExtractors::Vector(0)].get_function_symmetric_gradients(solution_, strains);
-    fe_values[FEValuesExtractors::Vector(0)].get_function_values(solution_, displacements);
+    if (hoop_modulus > 0)
+      fe_values[FEValuesExtractors::Vector(0)].get_function_values(solution_, displacements);
     for (unsigned int q = 0; q < strains.size(); ++q) {
       // the out-of-plane stress: plane strain's, plus the ring's hoop stress E u_x / R
       const double sigma_zz =
@@ -1129,7 +1130,7 @@ void ElasticStructure<dim>::output_results(const std::string& dir, const unsigne
                            DataOut<dim>::type_dof_data,
                            std::vector<DataComponentInterpretation::DataComponentInterpretation>(
                                dim, DataComponentInterpretation::component_is_part_of_vector));
-  const StressPostprocessor<dim> stress(lame_, hoop_stiffness() * parameters_.hoop_radius);
+  const StressPostprocessor<dim> stress(lame_, hoop_modulus());
   data_out.add_data_vector(solution_, stress);
   Vector<float> subdomain(triangulation_.n_active_cells());
   for (auto& s : subdomain)

@@ -258,6 +258,9 @@ public:
     const double R = parameters_.hoop_radius;
     return R > 0 ? parameters_.youngs_modulus / (R * R) : 0.0;
   }
+  /// E / R [Pa/m]: the ring's hoop stress per unit x displacement, added to sigma_zz (0 without
+  /// a ring).
+  double hoop_modulus() const { return hoop_stiffness() * parameters_.hoop_radius; }
   /// The parameters.
   const ElasticParameters& parameters() const { return parameters_; }
   /// The number of degrees of freedom.

@@ -666,8 +666,6 @@ int MixtureModel<dim>::conjugate_gradients(const std::vector<double>& mass, doub
         part_xap[c] = part;
       }
     };
-    // For every block: u += alpha p and r -= alpha ap (step > 0) or r = b - ap (first),
-    // z = P^-1 r on the block, and the chunks' partial sums of r . z and r . r.
     // the CG update of unknown k: r = b - ap (first), or u += alpha p and r -= alpha ap
     const auto step = [&](std::size_t k, bool first) {
       if (first) {
@@ -718,6 +716,8 @@ int MixtureModel<dim>::conjugate_gradients(const std::vector<double>& mass, doub
         part_rz[c] = prz;
       }
     };
+    // For every block: the update of its unknowns, z = P^-1 r on the block, and the chunks'
+    // partial sums of r . z and r . r.
     const auto update_and_precondition = [&](bool first) {
       if (overlapping_) {
         update_and_precondition_overlapping(first);
