@@ -324,12 +324,14 @@ public:
     ts_.row(row);
   }
 
+  /// The particle output (with the scene's meshes) and the scene's own files of an output time.
   void write_particles() {
-    if (!particles_)
-      return;
     const auto t0 = Clock::now();
-    sys_.refresh_output_fields();
-    particles_->write(sys_);
+    if (particles_) {
+      sys_.refresh_output_fields();
+      particles_->write(sys_, scene_.output_meshes());
+    }
+    scene_.write_output_time(options_.output_dir);
     sys_.timers().other += since(t0);
   }
 

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "common/json.h"
+#include "common/output_mesh.h"
 #include "common/parameters.h"
 #include "common/state.h"
 #include "sph/solver/system.h"
@@ -50,6 +51,13 @@ public:
   virtual double end_time() const = 0;
   /// The output settings.
   virtual const OutputParameters& output() const = 0;
+
+  /// The meshes written with the particles at each particle output (a structure's outline, an
+  /// FE mesh; world frame; docs/output.md).  Default: none.
+  virtual std::vector<OutputMesh> output_meshes() const { return {}; }
+  /// Called at each particle output time (even with Output/particles = false): the scene's own
+  /// files of that time (the FE caisson's VTU).  Default: none.
+  virtual void write_output_time(const std::string& /*out_dir*/) {}
 
   /// The scene's own time-series columns and their values at the current state.
   virtual std::vector<std::string> columns() const { return {}; }

@@ -153,6 +153,10 @@ public:
     return choice;
   }
 
+  std::vector<OutputMesh> output_meshes() const override {
+    return {outline_mesh("plate", plate_->surface())};
+  }
+
   std::vector<std::string> columns() const override {
     return {"mid_deflection", "reference_deflection", "contact_force", "water_weight",
             "contacts",       "kinetic_energy"};

@@ -82,6 +82,10 @@ public:
     return coupling::coupled_step(*system_, *footing_, end_time());
   }
 
+  std::vector<OutputMesh> output_meshes() const override {
+    return {outline_mesh("footing", footing_->surface())};
+  }
+
   std::vector<std::string> columns() const override {
     return {"settlement", "q", "q_over_c", "contacts"};
   }

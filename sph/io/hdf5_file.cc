@@ -121,6 +121,21 @@ void write_array(const Hdf5Handle& where, const std::string& name, const std::ve
   write_raw(where, name, a.data(), a.size(), 1, H5T_STD_I32LE, H5T_NATIVE_INT);
 }
 
+void write_table(const Hdf5Handle& where, const std::string& name, const std::vector<double>& a,
+                 std::size_t width) {
+  if (width == 0 || a.size() % width != 0)
+    throw std::invalid_argument("write_table: '" + name + "' has " + std::to_string(a.size()) +
+                                " values, not rows of " + std::to_string(width));
+  write_raw(where, name, a.data(), a.size() / width, width, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE);
+}
+void write_table(const Hdf5Handle& where, const std::string& name, const std::vector<int>& a,
+                 std::size_t width) {
+  if (width == 0 || a.size() % width != 0)
+    throw std::invalid_argument("write_table: '" + name + "' has " + std::to_string(a.size()) +
+                                " values, not rows of " + std::to_string(width));
+  write_raw(where, name, a.data(), a.size() / width, width, H5T_STD_I32LE, H5T_NATIVE_INT);
+}
+
 template <int dim>
 void write_array(const Hdf5Handle& where, const std::string& name, const std::vector<Vec<dim>>& a,
                  int width) {

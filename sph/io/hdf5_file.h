@@ -61,6 +61,12 @@ template <int dim>
 void write_array(const Hdf5Handle& where, const std::string& name, const std::vector<Vec<dim>>& a,
                  int width = dim);
 void write_array(const Hdf5Handle& where, const std::string& name, const std::vector<Tensor3>& a);
+/// Writes `a` as a dataset of a.size() / width rows and `width` columns (a 1D dataset if width
+/// is 1); throws std::invalid_argument unless width divides a.size().
+void write_table(const Hdf5Handle& where, const std::string& name, const std::vector<double>& a,
+                 std::size_t width);
+void write_table(const Hdf5Handle& where, const std::string& name, const std::vector<int>& a,
+                 std::size_t width);
 
 /// Reads a dataset written by write_array (exact round trip; width must equal dim for Vec).
 void read_array(const Hdf5Handle& where, const std::string& name, std::vector<double>& a);

@@ -1,14 +1,20 @@
 #pragma once
 /// @file
 /// Particle output: one HDF5 file per output time (`particles/step_NNNNNNNN.h5`, one group per
-/// phase, one dataset per output field) and one XDMF index (`particles.xdmf`, a temporal
-/// collection of spatial collections, one grid per phase) that ParaView opens as a time series.
-/// Every file is written to a temporary name and renamed, so a run that stops keeps every
-/// earlier output intact.  Layout: docs/output.md.
+/// phase, one dataset per output field, and one group per mesh a scene adds: a structure's
+/// outline or FE mesh, common/output_mesh.h) and one XDMF index (`particles.xdmf`, a spatial
+/// collection of temporal collections, one per phase and mesh, named by it, each holding that
+/// block's grid at every output time) that ParaView opens as a time series.  Each phase is a
+/// Polyvertex grid with an explicit connectivity (0..N-1, dataset `connectivity` of the phase's
+/// group), without which ParaView's Xdmf3 readers make no cells. Every file is written to a
+/// temporary name and renamed, so a run that stops keeps every earlier output intact.  Layout:
+/// docs/output.md.
 
 #include <string>
+#include <utility>
 #include <vector>
 
+#include "common/output_mesh.h"
 #include "sph/solver/system.h"
 
 namespace caisson::sph::io {
@@ -19,8 +25,10 @@ public:
   /// Writes below `directory` (creates `directory/particles`).
   explicit ParticleOutput(std::string directory);
 
-  /// Writes every phase's output fields at the system's current time and updates the index.
-  void write(ParticleSystem<dim>& system);
+  /// Writes every phase's output fields at the system's current time, and the `meshes` (in
+  /// the same time step of the index, one grid each; names other than the phases'), and
+  /// updates the index.
+  void write(ParticleSystem<dim>& system, const std::vector<OutputMesh>& meshes = {});
 
   /// Restart: forgets (and deletes) the outputs after `time`, re-reading the earlier ones.
   void truncate_after(double time);
@@ -32,7 +40,8 @@ private:
   struct Entry {
     long step;
     double time;
-    std::string xml; ///< the <Grid> block of this output in the index
+    /// (block name, its <Grid> with its <Time>) of this output, in the order written
+    std::vector<std::pair<std::string, std::string>> grids;
   };
   void write_index() const;
 

@@ -140,14 +140,60 @@ TEST_CASE("A phase's output fields survive the HDF5 round trip exactly", "[sph][
   CHECK(slip == sys->walls->slip);
   // a scratch field is not written
   CHECK_FALSE(g.has("sound_speed"));
+  // each phase's Polyvertex topology has an explicit connectivity 0..N-1
+  std::vector<int> vertices;
+  io::read_array(g, "connectivity", vertices);
+  REQUIRE(vertices.size() == w.size());
+  for (std::size_t a = 0; a < w.size(); ++a)
+    CHECK(vertices[a] == static_cast<int>(a));
+  {
+    std::ifstream in(dir + "/particles.xdmf");
+    const std::string xdmf((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    CHECK(xdmf.find("<Grid Name=\"water\"") != std::string::npos);
+    CHECK(xdmf.find("NodesPerElement=\"1\"><DataItem") != std::string::npos);
+    CHECK(xdmf.find(":/water/connectivity</DataItem></Topology>") != std::string::npos);
+  }
 
-  // restart: outputs after the given time are dropped
+  // restart: outputs after the given time are dropped; a mesh goes into the same time step
   step(*sys);
-  out.write(*sys);
+  ContactSurface square;
+  square.closed = false; // closed by outline_mesh()
+  square.vertices = {0, 0, 1, 0, 1, 1, 0, 1};
+  square.velocities = {0, -1, 0, -1, 0, -1, 0, -1};
+  square.normals = {0, -1, 1, 0, 0, 1};
+  square.segment_boundary_id = {0, 1, 2};
+  out.write(*sys, {outline_mesh("box", square)});
   CHECK(out.size() == 2);
+  {
+    std::snprintf(name, sizeof(name), "step_%08ld", sys->step_count());
+    const auto f2 = io::Hdf5Handle::open_file(dir + "/particles/" + name + ".h5");
+    const auto box = f2.open_group("box");
+    std::vector<double> normal, id;
+    io::read_array(box, "boundary_id", id);
+    CHECK(id == std::vector<double>{0, 1, 2, -1});
+    std::ifstream in(dir + "/particles.xdmf");
+    const std::string xdmf((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    CHECK(xdmf.find("<Grid Name=\"box\"") != std::string::npos);
+    CHECK(xdmf.find("TopologyType=\"Polyline\" NumberOfElements=\"4\" NodesPerElement=\"2\"") !=
+          std::string::npos);
+  }
+  CHECK_THROWS_AS(out.write(*sys, {outline_mesh("water", square)}), std::invalid_argument);
+  // a restart at the last output rebuilds the same index from the fragments
+  const auto read_index = [&]() {
+    std::ifstream in(dir + "/particles.xdmf");
+    return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  };
+  const std::string index = read_index();
+  {
+    io::ParticleOutput<2> same(dir);
+    same.truncate_after(sys->time());
+    CHECK(same.size() == 2);
+    CHECK(read_index() == index);
+  }
   io::ParticleOutput<2> again(dir);
   again.truncate_after(io::read_attribute(file, "time"));
   CHECK(again.size() == 1);
+  CHECK(read_index().find("<Grid Name=\"box\"") == std::string::npos);
 }
 
 TEST_CASE("A checkpoint restores the particles, the clock and the state bit-for-bit",
