@@ -148,9 +148,6 @@ std::vector<std::array<double, 6>> FemStructure::section_table() const {
 void FemStructure::write_output(const std::string& dir, const long step, const double time) {
   Impl& d = *impl_;
   Structure::write_output(dir, step, time);
-  if (d.parameters.output_every > 0 && d.n_outputs % d.parameters.output_every == 0)
-    d.elastic->output_results(dir, static_cast<unsigned int>(step), time);
-  ++d.n_outputs;
 
   const std::string path = (std::filesystem::path(dir) / "structure_sections.csv").string();
   if (path != d.sections_path || !d.sections_csv.is_open()) {
@@ -164,10 +161,42 @@ void FemStructure::write_output(const std::string& dir, const long step, const d
                         format_real(s.shear_force), format_real(s.bending_moment)});
 }
 
+namespace {
+
+/// The frame's translation as a deal.II offset (the frame does not rotate).
+dealii::Tensor<1, 2> frame_offset(const RigidMotion& motion) {
+  if (motion.rotation != 0.0)
+    throw std::logic_error("FemStructure: the output assumes a frame without rotation");
+  dealii::Tensor<1, 2> offset;
+  offset[0] = motion.translation[0];
+  offset[1] = motion.translation[1];
+  return offset;
+}
+
+} // namespace
+
+std::vector<OutputMesh> FemStructure::output_meshes() const {
+  std::vector<OutputMesh> meshes = Structure::output_meshes();
+  meshes.push_back(impl_->elastic->output_mesh("caisson_fe", frame_offset(frame_.motion())));
+  return meshes;
+}
+
+void FemStructure::write_fields(const std::string& dir, const long step, const double time) {
+  Impl& d = *impl_;
+  if (d.parameters.output_every > 0 && d.n_outputs % d.parameters.output_every == 0)
+    d.elastic->output_results(dir, static_cast<unsigned int>(step), time,
+                              frame_offset(frame_.motion()));
+  ++d.n_outputs;
+}
+
 void FemStructure::save_state(StateArchive& archive, const std::string& prefix) const {
   Structure::save_state(archive, prefix);
   impl_->wall->save_state(archive, prefix);
   archive.put_count(prefix + "n_outputs", impl_->n_outputs);
+  std::vector<std::pair<std::string, double>> records;
+  for (const auto& [time, file] : impl_->elastic->pvd_records())
+    records.emplace_back(file, time);
+  archive.put_named(prefix + "vtu_records", records);
 }
 
 void FemStructure::load_state(const StateArchive& archive, const std::string& prefix) {
@@ -175,6 +204,13 @@ void FemStructure::load_state(const StateArchive& archive, const std::string& pr
   Structure::load_state(archive, prefix);
   d.wall->load_state(archive, prefix);
   d.n_outputs = archive.count(prefix + "n_outputs");
+  // the VTUs written before the checkpoint stay in structure.pvd (checkpoints written before
+  // the VTU series have none)
+  std::vector<std::pair<double, std::string>> records;
+  if (archive.has(prefix + "vtu_records.values"))
+    for (const auto& [file, time] : archive.named(prefix + "vtu_records"))
+      records.emplace_back(time, file);
+  d.elastic->set_pvd_records(std::move(records));
   d.update_surface(frame_.motion(), surface_);
 }
 

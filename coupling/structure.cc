@@ -410,6 +410,10 @@ std::vector<std::pair<std::string, double>> Structure::figures() const {
           {"applied_force_y", frame().applied_force_y()}};
 }
 
+std::vector<OutputMesh> Structure::output_meshes() const {
+  return {outline_mesh("caisson", surface_)};
+}
+
 void Structure::write_output(const std::string& dir, const long step, const double time) {
   const auto f = figures();
   const std::string path = (std::filesystem::path(dir) / "structure.csv").string();

@@ -34,6 +34,7 @@
 
 #include "common/files.h"
 #include "common/interface_data.h"
+#include "common/output_mesh.h"
 #include "common/parameters.h"
 #include "common/state.h"
 #include "coupling/coupled_structure.h"
@@ -120,7 +121,7 @@ struct FemStructureParameters {
 
   int solve_every = 1;          ///< FE solve every m-th advance(); displacement held between
   double spreading_factor = 1;  ///< force-mapping spreading length h = factor * particle spacing
-  int output_every = 1;         ///< VTU field output at every N-th write_output() (0: never)
+  int output_every = 1;         ///< VTU field output at every N-th write_fields() (0: never)
   double section_spacing = 1.0; ///< spacing of the section-resultant cuts along the height [m]
   bool average_loads = true;    ///< FE load = mean of the contact loads since the last solve
   /// tau [s] of quasi_static: the surface displacement relaxes towards the static solution u_s
@@ -292,12 +293,20 @@ public:
   const RigidMotion& motion() const { return frame_.motion(); }
   /// The frame (its parameters and state: tip position, velocity, applied forces).
   const FrameMotion& frame() const { return frame_; }
-  /// Writes the outputs of an output time into the existing folder `dir`: `structure.csv` (one
-  /// row per call: time, step and figures()) and, FE, the VTU + PVD field output
-  /// (`structure-NNNNN.vtu`, the step zero-padded to 5 digits, and `structure.pvd`; fields in
-  /// the structure frame) and `structure_sections.csv` (section resultants N, V, M at cuts
-  /// y = section_spacing, 2 section_spacing, ... of the structure frame, one row per cut).
+  /// Writes the results at `time` into the existing folder `dir`: `structure.csv` (one row per
+  /// call: time, step and figures()) and, FE, `structure_sections.csv` (section resultants N,
+  /// V, M at cuts y = section_spacing, 2 section_spacing, ... of the structure frame, one row
+  /// per cut).
   virtual void write_output(const std::string& dir, long step, double time);
+  /// The meshes of an output time, world frame (common/output_mesh.h): the outline of
+  /// surface(), closed by the top (block "caisson", outline_mesh()); FE adds the wall's mesh
+  /// (block "caisson_fe", fem::ElasticStructure::output_mesh(), moved by the frame).
+  virtual std::vector<OutputMesh> output_meshes() const;
+  /// The field files of an output time in `dir`: FE, every output_every-th call, the wall's VTU
+  /// (`structure-NNNNN.vtu`, the step zero-padded to 5 digits; the undeformed mesh moved by the
+  /// frame into the world frame, with the displacement relative to the frame) and the index
+  /// `structure.pvd` of every VTU so far (kept across a restart); rigid: none.
+  virtual void write_fields(const std::string& /*dir*/, long /*step*/, double /*time*/) {}
   /// Restart: everything the structure needs to continue bit-for-bit under `prefix`
   /// ("structure."): the kind, the frame motion and the resultant (FE: and the wall's state).
   virtual void save_state(StateArchive& archive, const std::string& prefix) const;
@@ -391,8 +400,12 @@ public:
   void advance(double t, double dt) override;
   void save_state(StateArchive& archive, const std::string& prefix) const override;
   void load_state(const StateArchive& archive, const std::string& prefix) override;
-  /// structure.csv, plus VTU + PVD (every output_every-th call) and the section resultants.
+  /// structure.csv and the section resultants.
   void write_output(const std::string& dir, long step, double time) override;
+  /// The outline and the wall's mesh ("caisson_fe").
+  std::vector<OutputMesh> output_meshes() const override;
+  /// The wall's VTU and structure.pvd (every output_every-th call).
+  void write_fields(const std::string& dir, long step, double time) override;
   /// The rigid figures plus the FE ones (see Structure::figures()).
   std::vector<std::pair<std::string, double>> figures() const override;
   std::vector<std::array<double, 6>> section_table() const override;

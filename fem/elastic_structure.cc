@@ -1146,36 +1146,136 @@ double ElasticStructure<dim>::max_von_mises_stress() const {
   return Utilities::MPI::max(largest, mpi_communicator_);
 }
 
+namespace {
+
+/// DataOut whose patches can be moved (the world frame) and read back (the mesh output).
+template <int dim>
+class MovableDataOut : public DataOut<dim> {
+public:
+  /// Adds `offset` to every patch point (the corners and, where the mapping stored them, the
+  /// interior points, the last dim rows of the data table).
+  void move(const Tensor<1, dim>& offset) {
+    for (auto& patch : this->patches) {
+      for (auto& v : patch.vertices)
+        v += offset;
+      if (patch.points_are_available)
+        for (unsigned int d = 0; d < dim; ++d)
+          for (unsigned int q = 0; q < patch.data.n_cols(); ++q)
+            patch.data(patch.data.n_rows() - dim + d, q) += offset[d];
+    }
+  }
+  const std::vector<DataOutBase::Patch<dim, dim>>& patch_list() const { return this->patches; }
+  std::vector<std::string> names() const { return this->get_dataset_names(); }
+};
+
+/// The output fields on the locally owned cells: displacement, the stresses, the subdomain.
+template <int dim>
+void add_output_fields(MovableDataOut<dim>& data_out, const DoFHandler<dim>& dof_handler,
+                       const TrilinosWrappers::MPI::Vector& solution,
+                       const DataPostprocessor<dim>& stress, const Vector<float>& subdomain,
+                       const Mapping<dim>& mapping, const unsigned int degree) {
+  data_out.attach_dof_handler(dof_handler);
+  data_out.add_data_vector(solution, std::vector<std::string>(dim, "displacement"),
+                           DataOut<dim>::type_dof_data,
+                           std::vector<DataComponentInterpretation::DataComponentInterpretation>(
+                               dim, DataComponentInterpretation::component_is_part_of_vector));
+  data_out.add_data_vector(solution, stress);
+  data_out.add_data_vector(subdomain, "subdomain");
+  data_out.build_patches(mapping, degree);
+}
+
+} // namespace
+
 template <int dim>
 void ElasticStructure<dim>::output_results(const std::string& dir, const unsigned int step,
-                                           const double time) {
+                                           const double time, const Tensor<1, dim>& offset) {
   const unsigned int rank = Utilities::MPI::this_mpi_process(mpi_communicator_);
   if (rank == 0)
     std::filesystem::create_directories(dir);
   MPI_Barrier(mpi_communicator_);
 
-  DataOut<dim> data_out;
-  data_out.attach_dof_handler(dof_handler_);
-  data_out.add_data_vector(solution_, std::vector<std::string>(dim, "displacement"),
-                           DataOut<dim>::type_dof_data,
-                           std::vector<DataComponentInterpretation::DataComponentInterpretation>(
-                               dim, DataComponentInterpretation::component_is_part_of_vector));
+  MovableDataOut<dim> data_out;
   const StressPostprocessor<dim> stress(lame_, hoop_modulus());
-  data_out.add_data_vector(solution_, stress);
   Vector<float> subdomain(triangulation_.n_active_cells());
   for (auto& s : subdomain)
     s = static_cast<float>(rank);
-  data_out.add_data_vector(subdomain, "subdomain");
-  data_out.build_patches(mapping_, fe_.degree);
+  add_output_fields(data_out, dof_handler_, solution_, stress, subdomain, mapping_, fe_.degree);
+  data_out.move(offset);
 
   const std::string name = "structure-" + Utilities::int_to_string(step, 5) + ".vtu";
   data_out.write_vtu_in_parallel(dir + "/" + name, mpi_communicator_);
+  // the records are in time order (a restart may write the same time again)
+  while (!pvd_records_.empty() && pvd_records_.back().first >= time)
+    pvd_records_.pop_back();
   pvd_records_.emplace_back(time, name);
   if (rank == 0) {
     std::ostringstream pvd;
     DataOutBase::write_pvd_record(pvd, pvd_records_);
     write_file_atomically(dir + "/structure.pvd", pvd.str());
   }
+}
+
+template <int dim>
+OutputMesh ElasticStructure<dim>::output_mesh(const std::string& name,
+                                              const Tensor<1, dim>& offset) const {
+  AssertThrow(dim == 2, ExcMessage("output_mesh: 2D only"));
+  MovableDataOut<dim> data_out;
+  const StressPostprocessor<dim> stress(lame_, hoop_modulus());
+  Vector<float> subdomain(triangulation_.n_active_cells());
+  for (auto& s : subdomain)
+    s = static_cast<float>(Utilities::MPI::this_mpi_process(mpi_communicator_));
+  add_output_fields(data_out, dof_handler_, solution_, stress, subdomain, mapping_, fe_.degree);
+  data_out.move(offset);
+
+  OutputMesh mesh;
+  mesh.name = name;
+  mesh.cell_type = OutputMesh::CellType::quadrilateral;
+  const std::vector<std::string> names = data_out.names();
+  // the displacement's dim components become one vector of 3; every other dataset a scalar
+  std::vector<OutputMesh::Field> fields;
+  std::vector<std::pair<std::size_t, unsigned int>> slot; // dataset -> (field, component)
+  for (unsigned int k = 0; k < names.size(); ++k) {
+    if (k > 0 && names[k] == names[k - 1] && names[k] == "displacement") {
+      slot.emplace_back(fields.size() - 1, slot.back().second + 1);
+      continue;
+    }
+    fields.push_back({names[k], names[k] == "displacement" ? 3 : 1, false, {}});
+    slot.emplace_back(fields.size() - 1, 0);
+  }
+  for (const auto& patch : data_out.patch_list()) {
+    const unsigned int n = patch.n_subdivisions, side = n + 1;
+    const auto first = static_cast<int>(mesh.n_points());
+    for (unsigned int j = 0; j < side; ++j)
+      for (unsigned int i = 0; i < side; ++i) {
+        const unsigned int q = i + side * j;
+        if (patch.points_are_available) {
+          for (unsigned int d = 0; d < dim; ++d)
+            mesh.points.push_back(patch.data(patch.data.n_rows() - dim + d, q));
+        } else {
+          const double s = static_cast<double>(i) / n, t = static_cast<double>(j) / n;
+          for (unsigned int d = 0; d < dim; ++d)
+            mesh.points.push_back(
+                (1 - s) * (1 - t) * patch.vertices[0][d] + s * (1 - t) * patch.vertices[1][d] +
+                (1 - s) * t * patch.vertices[2][d] + s * t * patch.vertices[3][d]);
+        }
+        for (auto& f : fields)
+          f.values.resize(f.values.size() + static_cast<std::size_t>(f.components), 0.0);
+        for (unsigned int k = 0; k < names.size(); ++k) {
+          auto& f = fields[slot[k].first];
+          f.values[f.values.size() - static_cast<std::size_t>(f.components) + slot[k].second] =
+              patch.data(k, q);
+        }
+      }
+    for (unsigned int j = 0; j < n; ++j)
+      for (unsigned int i = 0; i < n; ++i) {
+        const int a = first + static_cast<int>(i + side * j);
+        const int side_i = static_cast<int>(side);
+        mesh.connectivity.insert(mesh.connectivity.end(), {a, a + 1, a + 1 + side_i, a + side_i});
+      }
+  }
+  mesh.fields = std::move(fields);
+  mesh.check();
+  return mesh;
 }
 
 template class ElasticStructure<2>;

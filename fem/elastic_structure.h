@@ -73,6 +73,7 @@
 #include <vector>
 
 #include "common/interface_data.h"
+#include "common/output_mesh.h"
 #include "fem/parameters.h"
 
 class Epetra_MultiVector;
@@ -230,9 +231,24 @@ public:
   double max_von_mises_stress() const;
 
   /// Writes `dir`/structure-<step>.vtu (displacement, stress_xx, stress_yy, stress_xy,
-  /// stress_zz, von_mises, subdomain) and rewrites the index `dir`/structure.pvd with every
-  /// step written so far.  Collective; `dir` must exist.
-  void output_results(const std::string& dir, unsigned int step, double time);
+  /// stress_zz, von_mises, subdomain; the step zero-padded to 5 digits) and rewrites the index
+  /// `dir`/structure.pvd with every step written so far (pvd_records()).  The points are the
+  /// undeformed mesh moved by `offset` (e.g. the frame's translation, so that the mesh lies in
+  /// the world frame; the displacement field gives the deformed shape).  Collective; creates
+  /// `dir`.
+  void output_results(const std::string& dir, unsigned int step, double time,
+                      const dealii::Tensor<1, dim>& offset = dealii::Tensor<1, dim>());
+  /// The same fields on this process's cells as a mesh of quadrilaterals named `name` (2D: each
+  /// cell subdivided fe_degree times per direction, as in the VTU; points per cell not shared
+  /// with the neighbours), the points moved by `offset`; vectors with 3 components (z = 0).
+  OutputMesh output_mesh(const std::string& name,
+                         const dealii::Tensor<1, dim>& offset = dealii::Tensor<1, dim>()) const;
+  /// The (time, file name) of every VTU in structure.pvd, and their restart (the index then
+  /// continues from these).
+  const std::vector<std::pair<double, std::string>>& pvd_records() const { return pvd_records_; }
+  void set_pvd_records(std::vector<std::pair<double, std::string>> records) {
+    pvd_records_ = std::move(records);
+  }
 
   /// The solution with ghost entries (locally relevant DoFs) [m].
   const dealii::TrilinosWrappers::MPI::Vector& solution() const { return solution_; }

@@ -161,6 +161,16 @@ public:
     return choice;
   }
 
+  /// The caisson's outline (rigid, or the deformed FE boundary; block "caisson") and, FE, the
+  /// wall's mesh (block "caisson_fe").
+  std::vector<OutputMesh> output_meshes() const override {
+    return structure_object_->output_meshes();
+  }
+  /// FE: the wall's VTU of this output time (structure-NNNNN.vtu, structure.pvd).
+  void write_output_time(const std::string& out_dir) override {
+    structure_object_->write_fields(out_dir, system_->step_count(), system_->time());
+  }
+
   std::vector<std::string> columns() const override {
     return {"depth",
             "outer_friction",
@@ -548,6 +558,11 @@ void CaissonScene::write_report(double target) {
     r.y.push_back(w.x[k][1]);
     r.pwp.push_back(w.p[k]);
     r.epwp.push_back(w.epwp[k]);
+  }
+  const std::vector<double>& outline = structure_object_->surface().vertices;
+  for (std::size_t k = 0; 2 * k + 1 < outline.size(); ++k) {
+    r.outline_x.push_back(outline[2 * k]);
+    r.outline_y.push_back(outline[2 * k + 1]);
   }
   r.structure_figures = structure_object_->figures();
   r.sections = structure_object_->section_table();

@@ -40,6 +40,8 @@ void Report::save(StateArchive& a, const std::string& prefix) const {
       [&](const char* name, std::vector<double>& v) { a.put(prefix + name, std::move(v)); });
   a.put_named(prefix + "figures", structure_figures);
   save_table(a, prefix + "sections.", kSectionColumns, sections);
+  a.put(prefix + "outline_x", outline_x);
+  a.put(prefix + "outline_y", outline_y);
 }
 
 void Report::load(const StateArchive& a, const std::string& prefix) {
@@ -47,6 +49,9 @@ void Report::load(const StateArchive& a, const std::string& prefix) {
   for_each_profile([&](const char* name, std::vector<double>& v) { v = a.array(prefix + name); });
   structure_figures = a.named(prefix + "figures");
   sections = load_table(a, prefix + "sections.", kSectionColumns);
+  // checkpoints written before the outline was recorded have none (no caisson in the plot)
+  outline_x = a.has(prefix + "outline_x") ? a.array(prefix + "outline_x") : std::vector<double>();
+  outline_y = a.has(prefix + "outline_y") ? a.array(prefix + "outline_y") : std::vector<double>();
 }
 
 template <std::size_t N>
@@ -129,6 +134,12 @@ void write_report_files(const std::string& out_dir, const Report& rep) {
     std::ofstream h(out_dir + "/wall_sections_" + tag + ".csv");
     h << csv_header(kSectionColumns);
     write_rows(h, rep.sections);
+  }
+  if (!rep.outline_x.empty()) {
+    std::ofstream o(out_dir + "/caisson_outline_" + tag + ".csv");
+    o << "x,y\n";
+    for (std::size_t k = 0; k < rep.outline_x.size() && k < rep.outline_y.size(); ++k)
+      o << format_real(rep.outline_x[k]) << "," << format_real(rep.outline_y[k]) << "\n";
   }
   std::ofstream g(out_dir + "/pore_pressure_" + tag + ".csv");
   g << "x,y,pwp,epwp\n";

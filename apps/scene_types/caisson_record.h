@@ -77,6 +77,9 @@ struct Report {
   std::vector<double> x, y, pwp, epwp;                   ///< every water particle
   std::vector<std::pair<std::string, double>> structure_figures; ///< Structure::figures()
   std::vector<SectionRow> sections; ///< FE: wall section resultants (rigid: none)
+  /// The caisson's outline at the report (Structure::surface(): the vertices of the open chain
+  /// from the top of the inner face round the blade to the top of the outer face; world frame).
+  std::vector<double> outline_x, outline_y;
 
   /// Calls f(name, value) for every scalar, f(name, array) for every profile (restart keys).
   template <class F>
@@ -111,8 +114,8 @@ std::string depth_tag(double depth);
 
 /// Writes resistance.csv.
 void write_resistance_csv(const std::string& path, const std::vector<ResistanceRow>& rows);
-/// Writes a report's sidewall_pressure_<tag>.csv, wall_sections_<tag>.csv (FE) and
-/// pore_pressure_<tag>.csv into `out_dir`.
+/// Writes a report's sidewall_pressure_<tag>.csv, wall_sections_<tag>.csv (FE),
+/// caisson_outline_<tag>.csv and pore_pressure_<tag>.csv into `out_dir`.
 void write_report_files(const std::string& out_dir, const Report& report);
 /// The summary.json entries of a report, with the mean and standard deviation of the
 /// resistance rows in the band of `band` metres of blade advance before its depth.

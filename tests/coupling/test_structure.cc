@@ -741,6 +741,7 @@ TEST_CASE("FE structure: outputs", "[coupling][structure][fem]") {
   for (int k = 0; k < 3; ++k) {
     s.advance(k * 0.1, 0.1);
     s.write_output(dir.string(), steps[k], (k + 1) * 0.1);
+    s.write_fields(dir.string(), steps[k], (k + 1) * 0.1);
   }
   CHECK(std::filesystem::exists(dir / "structure-00000.vtu"));
   CHECK_FALSE(std::filesystem::exists(dir / "structure-00001.vtu"));
@@ -752,6 +753,35 @@ TEST_CASE("FE structure: outputs", "[coupling][structure][fem]") {
   while (std::getline(in, line))
     ++rows;
   CHECK(rows == 3 * 7); // cuts at 5, 10, ..., 35 m
+
+  // The meshes of an output time: the closed outline and the FE mesh, in the world frame.
+  const std::vector<OutputMesh> meshes = s.output_meshes();
+  REQUIRE(meshes.size() == 2);
+  CHECK(meshes[0].name == "caisson");
+  CHECK(meshes[0].n_cells() == s.surface().n_segments() + 1); // closed by the top
+  CHECK(meshes[0].points == s.surface().vertices);
+  CHECK(meshes[1].name == "caisson_fe");
+  CHECK(meshes[1].cell_type == OutputMesh::CellType::quadrilateral);
+  CHECK(meshes[1].n_cells() > 0);
+  double y_min = 1e300;
+  for (std::size_t i = 0; i < meshes[1].n_points(); ++i)
+    y_min = std::min(y_min, meshes[1].points[2 * i + 1]);
+  CHECK(y_min == Approx(s.reference_point()[1]).margin(1e-9)); // the blade tip, moved
+  CHECK(s.reference_point()[1] != 0.0);
+
+  // A restart keeps the VTUs written before the checkpoint in structure.pvd.
+  StateArchive archive;
+  s.save_state(archive, "structure.");
+  FemStructure t(fp, fem::ElasticParameters{}, g, FrameMotionParameters{}, 0.2);
+  t.load_state(archive, "structure.");
+  t.write_fields(dir.string(), 200000, 0.4); // the 4th call: none (output_every = 2)
+  t.write_fields(dir.string(), 200001, 0.5);
+  std::ifstream pvd_in(dir / "structure.pvd");
+  const std::string pvd((std::istreambuf_iterator<char>(pvd_in)), std::istreambuf_iterator<char>());
+  CHECK(pvd.find("structure-00000.vtu") != std::string::npos);
+  CHECK(pvd.find("structure-123456.vtu") != std::string::npos);
+  CHECK(pvd.find("structure-200000.vtu") == std::string::npos);
+  CHECK(pvd.find("structure-200001.vtu") != std::string::npos);
 }
 
 // ---------------------------------------------------------------------------------------------
