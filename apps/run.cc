@@ -355,41 +355,72 @@ private:
   std::unique_ptr<sph::io::ParticleOutput<2>> particles_;
 };
 
-/// The progress line on a terminal: percentage, time, steps per second, time left.
+/// The progress report.  On a terminal: one line rewritten in place twice a second
+/// (percentage, time, steps per second, time left), cleared before each rewrite so that a
+/// shorter line leaves nothing of a longer one.  Otherwise (a batch job, a log file): one line
+/// each time the run passes another kProgressFraction of its simulated time, and at the end:
+/// percentage, time, step, dt and the criterion that set it, elapsed and left wall time.
 class Progress {
 public:
+  /// The share of the simulated time between two lines of a batch job's progress.
+  static constexpr double kProgressFraction = 0.05;
+
   Progress(Clock::time_point t0, double t_start, long steps_start, double end)
       : t0_(t0)
       , t_start_(t_start)
       , steps_start_(steps_start)
       , end_(end)
       , terminal_(isatty(fileno(stdout)))
-      , last_(Clock::now()) {}
+      , last_(Clock::now())
+      , next_fraction_(next_mark(t_start / end)) {}
 
-  void update(double t, long steps, bool at_end) {
-    if (!terminal_ || !(since(last_) > 0.5 || at_end))
+  void update(double t, long steps, const sph::TimeStepChoice& last, bool at_end) {
+    const double fraction = t / end_;
+    if (terminal_) {
+      if (!(since(last_) > 0.5 || at_end))
+        return;
+      last_ = Clock::now();
+      const double wall = since(t0_);
+      // "\r\033[K": back to the start of the line and clear it
+      std::printf("\r\033[K  %5.1f%%  t = %.4g s  %.0f steps/s  left %s", 100 * fraction, t,
+                  static_cast<double>(steps - steps_start_) / wall, left(t, wall).c_str());
+      std::fflush(stdout);
       return;
-    last_ = Clock::now();
+    }
+    if (!(fraction >= next_fraction_ - 1e-12 || at_end))
+      return;
+    next_fraction_ = next_mark(fraction);
     const double wall = since(t0_);
-    const double frac = (t - t_start_) / (end_ - t_start_);
-    std::printf("\r  %5.1f%%  t = %.4g s  %.0f steps/s  left %s   ", 100 * t / end_, t,
-                static_cast<double>(steps - steps_start_) / wall,
-                format_duration(frac > 0 ? wall * (1 - frac) / frac : -1).c_str());
+    std::printf("progress %5.1f%%  t = %.6g s of %.6g s  step %ld  dt = %.3e s (%s)  elapsed %s  "
+                "left %s\n",
+                100 * fraction, t, end_, steps, last.dt, last.criterion.c_str(),
+                format_duration(wall).c_str(), at_end ? "0:00" : left(t, wall).c_str());
     std::fflush(stdout);
   }
-  /// Ends the line (after the last step or a failure).
+  /// Ends the terminal's line (after the last step or a failure).
   void close() const {
     if (terminal_)
       std::printf("\n");
   }
 
 private:
+  /// The first multiple of kProgressFraction above `fraction`.
+  static double next_mark(double fraction) {
+    return (std::floor(fraction / kProgressFraction + 1e-9) + 1) * kProgressFraction;
+  }
+  /// The wall time left at the rate since the start (of this run or restart).
+  std::string left(double t, double wall) const {
+    const double done = (t - t_start_) / (end_ - t_start_);
+    return format_duration(done > 0 ? wall * (1 - done) / done : -1);
+  }
+
   Clock::time_point t0_;
   double t_start_;
   long steps_start_;
   double end_;
   bool terminal_;
   Clock::time_point last_;
+  double next_fraction_;
 };
 
 /// Steps the scene to its end time with its outputs; returns the message of an instability
@@ -417,7 +448,7 @@ std::string run_time_loop(Scene& scene, RunOutputs& outputs, LoopState& loop, bo
         outputs.write_particles();
       if (loop.checkpoints.due(t, at_end, t_eps))
         outputs.write_checkpoint(loop, wall_total());
-      progress.update(t, loop.stats.steps, at_end);
+      progress.update(t, sys.step_count(), loop.last, at_end);
     }
     progress.close();
   } catch (const InstabilityError& e) {
