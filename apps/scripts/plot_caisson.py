@@ -18,40 +18,98 @@ def tag_depth(path):
     return float(m.group(1)) if m else 0.0
 
 
-# Sidewall effective pressure on the outer face
+def remove_stale(name):
+    """A plot this run has no data for: remove the one an earlier run may have left."""
+    path = os.path.join(d, name)
+    if os.path.exists(path):
+        os.remove(path)
+
+
+# Sidewall effective pressure on the outer face: one SPH profile per report depth that has
+# one (a report above the first bin centre, dx/2, has none), and one K0 line (the reference
+# depends on the depth only, so the reports' K0 lines coincide: the deepest covers them all).
 files = sorted(glob.glob(os.path.join(d, "sidewall_pressure_d*m.csv")), key=tag_depth)
-fig, ax = plt.subplots(figsize=(5.5, 6))
-for f in files:
+profiles = [(tag_depth(f), c) for f, c in ((f, read_csv(f)) for f in files) if c and c["depth"]]
+if profiles:
+    fig, ax = plt.subplots(figsize=(5.5, 6))
+    for depth, c in profiles:
+        ax.plot([p / 1e3 for p in c["effective_pressure"]], c["depth"], "o-",
+                label="SPH, blade at %g m" % depth)
+    deepest = max(profiles, key=lambda dc: max(dc[1]["depth"]))[1]
+    # from the surface, where sigma'_v = 0, so that a one-bin profile still shows the line
+    ax.plot([0.0] + [p / 1e3 for p in deepest["k0_reference"]], [0.0] + deepest["depth"], ":",
+            color="k", label="K0 sigma'_v (at rest)")
+    ax.invert_yaxis()
+    ax.set_xlabel("sidewall effective earth pressure [kPa]")
+    ax.set_ylabel("depth below the soil surface [m]")
+    ax.set_title("Outer face (%s caisson)" % s.get("caisson_mode", ""))
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(os.path.join(d, "caisson_sidewall_pressure.png"), dpi=120)
+else:
+    print("plot_caisson: no report has a sidewall pressure profile (the blade did not pass "
+          "dx/2 below the surface before a report); no caisson_sidewall_pressure.png")
+    remove_stale("caisson_sidewall_pressure.png")
+
+
+def draw_caisson(ax, outline):
+    """The caisson wall: its outline (closed by the top) filled grey."""
+    if outline and outline["x"]:
+        ax.fill(outline["x"], outline["y"], facecolor="0.6", edgecolor="k", lw=0.8, zorder=3)
+
+
+# EPWP maps: one colour scale for every panel, symmetric about 0 and clipped at the larger
+# magnitude of the 1st and 99th percentiles of all panels' values (a few particles at the blade
+# tip would otherwise set the scale); top row the whole block, bottom row zoomed on the blade.
+maps = sorted(glob.glob(os.path.join(d, "pore_pressure_d*m.csv")), key=tag_depth)
+panels = []
+for f in maps:
     c = read_csv(f)
     if not c:
         continue
-    line, = ax.plot([p / 1e3 for p in c["effective_pressure"]], c["depth"], "o-",
-                    label="SPH, blade at %g m" % tag_depth(f))
-    ax.plot([p / 1e3 for p in c["k0_reference"]], c["depth"], ":", color=line.get_color(),
-            label="K0 sigma'_v (at rest), %g m" % tag_depth(f))
-ax.invert_yaxis()
-ax.set_xlabel("sidewall effective earth pressure [kPa]")
-ax.set_ylabel("depth below the soil surface [m]")
-ax.set_title("Outer face (%s caisson)" % s.get("caisson_mode", ""))
-ax.grid(alpha=0.3)
-ax.legend(fontsize=8)
-fig.tight_layout()
-fig.savefig(os.path.join(d, "caisson_sidewall_pressure.png"), dpi=120)
+    o = os.path.join(d, "caisson_outline_d%gm.csv" % tag_depth(f))
+    panels.append((tag_depth(f), c, read_csv(o) if os.path.exists(o) else None))
+if panels:
+    import numpy as np
+    from matplotlib.cm import ScalarMappable
+    from matplotlib.colors import Normalize
 
-# EPWP maps
-maps = sorted(glob.glob(os.path.join(d, "pore_pressure_d*m.csv")), key=tag_depth)
-if maps:
-    fig, axes = plt.subplots(1, len(maps), figsize=(5 * len(maps), 4.5), squeeze=False)
-    for ax, f in zip(axes[0], maps):
-        c = read_csv(f)
-        sc = ax.scatter(c["x"], c["y"], c=[e / 1e3 for e in c["epwp"]], s=6, cmap="viridis")
-        ax.set_aspect("equal")
-        ax.set_title("EPWP [kPa], blade at %g m" % tag_depth(f))
-        ax.set_xlabel("x [m]")
-        ax.set_ylabel("y [m]")
-        fig.colorbar(sc, ax=ax, shrink=0.8)
-    fig.tight_layout()
+    values = np.concatenate([np.asarray(c["epwp"], dtype=float) / 1e3 for _, c, _ in panels])
+    values = values[np.isfinite(values)]
+    low, high = np.percentile(values, [1, 99]) if values.size else (0.0, 0.0)
+    limit = max(abs(low), abs(high)) or 1.0
+    norm = Normalize(vmin=-limit, vmax=limit)
+    cmap = plt.get_cmap("RdBu_r")
+    n = len(panels)
+    fig, axes = plt.subplots(2, n, figsize=(4.8 * n + 1.2, 9), squeeze=False,
+                             constrained_layout=True)
+    for k, (depth, c, outline) in enumerate(panels):
+        for row, ax in enumerate(axes[:, k]):
+            ax.scatter(c["x"], c["y"], c=[e / 1e3 for e in c["epwp"]], s=5 if row == 0 else 24,
+                       cmap=cmap, norm=norm, linewidths=0)
+            draw_caisson(ax, outline)
+            ax.set_aspect("equal")
+            ax.set_xlabel("x [m]")
+            ax.set_ylabel("y [m]")
+            if row == 0:
+                ax.set_title("EPWP, blade at %g m" % depth)
+            elif outline and outline["x"]:
+                # a square window of 6 wall thicknesses round the blade tip (the lowest vertex)
+                tip = min(range(len(outline["y"])), key=lambda i: outline["y"][i])
+                width = max(outline["x"]) - min(outline["x"])
+                half = 3 * max(width, 1.0)
+                xc = 0.5 * (max(outline["x"]) + min(outline["x"]))
+                yc = outline["y"][tip]
+                ax.set_xlim(xc - half, xc + half)
+                ax.set_ylim(yc - half, yc + half)
+                ax.set_title("zoom on the blade")
+    fig.colorbar(ScalarMappable(norm=norm, cmap=cmap), ax=axes.ravel().tolist(), extend="both",
+                 shrink=0.8, label="excess pore-water pressure [kPa]\n(scale clipped at \u00b1%.3g "
+                                   "kPa: 1st-99th percentile)" % limit)
     fig.savefig(os.path.join(d, "caisson_epwp.png"), dpi=120)
+else:
+    remove_stale("caisson_epwp.png")
 
 # Resistance and EPWP under the blade against depth
 
