@@ -10,6 +10,9 @@ packages=(
   catch2                  # Catch2 2.13 for the tests
   libbenchmark-dev        # Google Benchmark for the speed benchmarks
   python3 python3-matplotlib python3-h5py   # plots (PNG) and the output checks
+  # ParaView's VTK for the output checks (tests/scenes/check_outputs.py): vtkXdmf3Reader,
+  # vtkXdmfReader and vtkPVDReader, which Debian's python3-vtk9 lacks (and conflicts with)
+  python3-paraview
 )
 missing=()
 for p in "${packages[@]}"; do

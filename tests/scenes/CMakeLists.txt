@@ -272,6 +272,22 @@ caisson_input_test(stability:caisson_soft_fem_quasi_static 3 "Unstable"
 set_tests_properties(stability:caisson_soft_fem_quasi_static PROPERTIES LABELS stability
                      TIMEOUT 600)
 
+# ---- outputs (issue 16): every kind of output opened with VTK's own readers -----------------
+# particles.xdmf with the three XDMF readers ParaView offers, the FE wall's structure.pvd and its
+# VTUs; the blocks, their cells, every field docs/output.md lists, one value of each against the
+# HDF5 (tests/scenes/check_outputs.py; ParaView's VTK from Debian's python3-paraview).
+set(CAISSON_CHECK_OUTPUTS ${CMAKE_CURRENT_SOURCE_DIR}/check_outputs.py)
+add_test(NAME outputs:caisson_rigid
+         COMMAND ${CAISSON_PYTHON} ${CAISSON_CHECK_OUTPUTS} ${CAISSON_TEST_OUT}/caisson_small
+                 ${PROJECT_SOURCE_DIR}/docs/output.md)
+set_tests_properties(outputs:caisson_rigid PROPERTIES FIXTURES_REQUIRED caisson_small
+                     LABELS output TIMEOUT 300)
+add_test(NAME outputs:caisson_fem
+         COMMAND ${CAISSON_PYTHON} ${CAISSON_CHECK_OUTPUTS} ${CAISSON_TEST_OUT}/caisson_mode_fem_stiff
+                 ${PROJECT_SOURCE_DIR}/docs/output.md --fe)
+set_tests_properties(outputs:caisson_fem PROPERTIES FIXTURES_REQUIRED caisson_mode_fem_stiff
+                     LABELS output TIMEOUT 300)
+
 # ---- restart (issue 6): a run continued from a checkpoint is bit-for-bit the uninterrupted one -
 # caisson_restart_test(NAME BASE_TEST SETS...): continues BASE_TEST's run from its checkpoint
 # before the end and compares everything with check_restart.py (exact equality: checkpoint
