@@ -10,6 +10,13 @@
 /// scene's accumulators, the structure's state) as one dataset per entry, texts as character
 /// datasets.  A file is written to a temporary name and renamed, so a stop while writing leaves
 /// the previous checkpoint intact.
+///
+/// Integrity (format 2): every dataset carries the checksum of its values (attribute
+/// `checksum`, 64-bit FNV-1a as 16 hex digits), and the file one over every object's path,
+/// every attribute and every dataset's checksum.  Opening a checkpoint checks them all: a
+/// damaged file is refused with an InputError naming the file and the dataset, and a file that
+/// is not HDF5, truncated or unreadable with one line naming the file (HDF5's own error trace
+/// is silenced).  Format 1 files (no checksums) are read with a warning.
 
 #include <string>
 
@@ -30,8 +37,13 @@ struct CheckpointHeader {
   std::string scene_type;
 };
 
-/// Opens `path` and reads its header (InputError if it is missing or not a checkpoint).
+/// Opens `path`, checks its checksums and reads its header (InputError if it is missing, not a
+/// checkpoint, or damaged).
 CheckpointHeader read_checkpoint_header(const std::string& path);
+
+/// The text `name` of the checkpoint's state archive (StateArchive::put_text, e.g. the run
+/// loop's "run.parameters"); empty if it has none.  InputError as read_checkpoint_header().
+std::string read_checkpoint_text(const std::string& path, const std::string& name);
 
 /// Replaces the particle arrays and the clock of `system` (already built by the same scene) by
 /// the checkpoint's, and fills `state`.  A phase in the file that the system lacks, or the

@@ -70,12 +70,17 @@ Hdf5Handle::~Hdf5Handle() {
     if (file_)
       H5Fclose(id_);
     else
-      H5Gclose(id_);
+      H5Oclose(id_); // a group or a dataset
   }
   id_ = -1;
 }
 
+void silence_hdf5_errors() {
+  H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+}
+
 Hdf5Handle Hdf5Handle::create_file(const std::string& path) {
+  silence_hdf5_errors();
   const hid_t f = H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
   if (f < 0)
     throw std::runtime_error("HDF5: cannot create '" + path + "'");
@@ -83,6 +88,7 @@ Hdf5Handle Hdf5Handle::create_file(const std::string& path) {
 }
 
 Hdf5Handle Hdf5Handle::open_file(const std::string& path) {
+  silence_hdf5_errors();
   const hid_t f = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
   if (f < 0)
     throw std::runtime_error("HDF5: cannot open '" + path + "'");

@@ -14,7 +14,12 @@
 
 namespace caisson::sph::io {
 
-/// An open HDF5 file or group (closes on destruction).
+/// Turns HDF5's own error report (the HDF5-DIAG trace on stderr) off for this thread: every
+/// failure becomes an exception whose message names the file or dataset.  Opening or creating
+/// a file calls it.
+void silence_hdf5_errors();
+
+/// An open HDF5 file, group or dataset (closes on destruction).
 class Hdf5Handle {
 public:
   Hdf5Handle() = default;

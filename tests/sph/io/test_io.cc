@@ -199,10 +199,11 @@ TEST_CASE("A file that is not a checkpoint is refused by name", "[sph][io][resta
   CHECK_THROWS_WITH(io::read_checkpoint_header(dir + "/none.h5"),
                     "Restart: checkpoint '" + dir + "/none.h5' not found.");
   std::ofstream(dir + "/text.h5") << "not hdf5\n";
-  H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr); // the refusal, not HDF5's own report, is tested
   CHECK_THROWS_AS(io::read_checkpoint_header(dir + "/text.h5"), InputError);
   CHECK_THROWS_WITH(io::read_checkpoint_header(dir + "/text.h5"),
-                    Catch::Contains("is not a checkpoint of this program"));
+                    "Restart: '" + dir +
+                        "/text.h5' is not an HDF5 file, so not a checkpoint of "
+                        "this program.");
   // a checkpoint of a system without walls does not fit one with walls
   auto sys = water_tank(4);
   auto bare = water_tank(4);
@@ -211,4 +212,55 @@ TEST_CASE("A file that is not a checkpoint is refused by name", "[sph][io][resta
   StateArchive state;
   CHECK_THROWS_WITH(io::read_checkpoint(dir + "/bare.h5", *sys, state),
                     Catch::Contains("the scene has phase 'walls' and the checkpoint"));
+}
+
+TEST_CASE("A damaged or truncated checkpoint is refused by name in one line",
+          "[sph][io][restart]") {
+  auto run = water_tank(5);
+  step(*run);
+  StateArchive state;
+  state.put_text("run.parameters", "subsection A\n  set b = c\nend\n");
+  const std::string dir = scratch_dir("damaged_checkpoint");
+  const std::string path = dir + "/step.h5";
+  io::write_checkpoint(path, *run, state, "tank");
+  CHECK(io::read_checkpoint_text(path, "run.parameters") == state.text("run.parameters"));
+  CHECK(io::read_checkpoint_text(path, "no.such.text").empty());
+
+  // where the values of water/pressure lie in the file (a contiguous dataset)
+  haddr_t offset = HADDR_UNDEF;
+  {
+    const auto f = io::Hdf5Handle::open_file(path);
+    const hid_t ds = H5Dopen2(f.id(), "water/pressure", H5P_DEFAULT);
+    offset = H5Dget_offset(ds);
+    H5Dclose(ds);
+  }
+  REQUIRE(offset != HADDR_UNDEF);
+  const auto damage = [&](const std::string& target, std::streamoff at) {
+    fs::copy_file(path, target, fs::copy_options::overwrite_existing);
+    std::fstream file(target, std::ios::in | std::ios::out | std::ios::binary);
+    file.seekp(at);
+    const char byte = 0x5a;
+    file.write(&byte, 1);
+  };
+  const std::string flipped = dir + "/flipped.h5";
+  damage(flipped, static_cast<std::streamoff>(offset) + 3);
+  CHECK_THROWS_AS(io::read_checkpoint_header(flipped), InputError);
+  CHECK_THROWS_WITH(io::read_checkpoint_header(flipped),
+                    "Restart: checkpoint '" + flipped +
+                        "' is damaged: dataset 'water/pressure' does not match its checksum (the "
+                        "file was changed after it was written); use another checkpoint.");
+  StateArchive read;
+  auto other = water_tank(5);
+  CHECK_THROWS_AS(io::read_checkpoint(flipped, *other, read), InputError);
+
+  // truncated: one line naming the file (HDF5's own trace is off)
+  const std::string truncated = dir + "/truncated.h5";
+  fs::copy_file(path, truncated, fs::copy_options::overwrite_existing);
+  fs::resize_file(truncated, fs::file_size(path) / 2);
+  CHECK_THROWS_WITH(io::read_checkpoint_header(truncated),
+                    Catch::StartsWith("Restart: '" + truncated +
+                                      "' cannot be read as a checkpoint: it is truncated or "
+                                      "damaged"));
+  // the intact file still reads
+  CHECK(io::read_checkpoint_header(path).scene_type == "tank");
 }
