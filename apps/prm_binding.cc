@@ -106,11 +106,19 @@ std::map<std::string, std::string> parsed_values(dealii::ParameterHandler& prm,
 // ---- .prm scanning -------------------------------------------------------------------------
 
 std::vector<PrmEntry> scan_prm_file(const std::string& filename) {
+  namespace fs = std::filesystem;
+  if (fs::is_directory(filename))
+    throw InputError("Scene file '" + filename + "' is a directory; give a .prm file (e.g. " +
+                     (fs::path(filename) / "caisson.prm").string() + ").");
   std::ifstream in(filename);
   if (!in)
     throw InputError("Scene file '" + filename + "' not found or not readable.");
-  const std::string base = std::filesystem::path(filename).filename().string();
+  return scan_prm_text(in, fs::path(filename).filename().string());
+}
+
+std::vector<PrmEntry> scan_prm_text(std::istream& in, const std::string& base) {
   std::vector<PrmEntry> entries;
+  std::map<std::string, int> first_line; // path -> line of its first `set`
   std::vector<std::string> sections;
   std::string raw, line;
   int line_no = 0, start_line = 0;
@@ -150,8 +158,13 @@ std::vector<PrmEntry> scan_prm_file(const std::string& filename) {
       if (eq == std::string::npos)
         throw InputError("Scene file '" + base + "', line " + std::to_string(start_line) +
                          ": expected 'set key = value'.");
-      entries.push_back(
-          {join_path(sections, trim(rest.substr(0, eq))), trim(rest.substr(eq + 1)), start_line});
+      const std::string path = join_path(sections, trim(rest.substr(0, eq)));
+      const auto [it, fresh] = first_line.emplace(path, start_line);
+      if (!fresh)
+        throw InputError("Parameter '" + path + "' is set twice in " + base + " (lines " +
+                         std::to_string(it->second) + " and " + std::to_string(start_line) +
+                         "); keep one of them.");
+      entries.push_back({path, trim(rest.substr(eq + 1)), start_line});
     } else if (word == "include") {
       throw InputError("Scene file '" + base + "', line " + std::to_string(start_line) +
                        ": 'include' is not supported; use one file per scene.");

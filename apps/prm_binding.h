@@ -6,6 +6,7 @@
 /// (MapParameterReader); the simulation itself only sees the plain structs, and the
 /// ParameterHandler is gone before the first step.
 
+#include <istream>
 #include <map>
 #include <string>
 #include <vector>
@@ -69,8 +70,13 @@ struct PrmEntry {
 };
 
 /// Scans a .prm file (subsection / end / set lines, # comments, \ continuations) into its
-/// entries; throws InputError for a malformed line or an unbalanced subsection.
+/// entries; throws InputError for a directory, a malformed line, an unbalanced subsection or a
+/// key set twice ("Parameter 'Caisson/dx' is set twice in caisson.prm (lines 17 and 30)").
 std::vector<PrmEntry> scan_prm_file(const std::string& filename);
+
+/// The same for a text read from `in` (a parameters.prm, a checkpoint's parameters); `name`
+/// names it in the messages.
+std::vector<PrmEntry> scan_prm_text(std::istream& in, const std::string& name);
 
 /// Checks that every entry of `entries` is declared; throws InputError naming the first unknown
 /// key with its line:  "Unknown parameter 'Water/densty' (line 12 of dam_break.prm) ...".

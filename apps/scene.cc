@@ -19,6 +19,22 @@ void OutputParameters::declare(ParameterVisitor& v) {
             "Number of the newest checkpoints kept (older ones are deleted)");
 }
 
+std::vector<std::string> Scene::restart_free_parameters() const {
+  return {"Output/particle_interval",   "Output/timeseries_interval",
+          "Output/particles",           "Output/plots",
+          "Output/checkpoint_interval", "Output/checkpoint_keep"};
+}
+
+std::vector<std::string> ParticleScene::restart_free_parameters() const {
+  auto keys = Scene::restart_free_parameters();
+  keys.push_back("Time/end_time");
+  return keys;
+}
+
+void ParticleScene::check_common() const {
+  time_.check("Time");
+}
+
 sph::TimeStepChoice Scene::step() {
   auto& sys = *particles();
   sys.update_neighbours();

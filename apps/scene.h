@@ -39,6 +39,9 @@ public:
   virtual void declare(ParameterVisitor& v) = 0;
   /// Cross-parameter checks after reading (InputError naming the parameter).
   virtual void check() const {}
+  /// The checks of the sections a kind of scene shares (ParticleScene: Time); main() calls it
+  /// before check().
+  virtual void check_common() const {}
   /// Builds everything the scene needs (only that).
   virtual void build() = 0;
 
@@ -65,6 +68,10 @@ public:
   /// one bit-for-bit, and what it keeps beyond the particles (accumulators, counters, the
   /// structure's state).  load_state() is called after build().
   virtual bool restartable() const { return false; }
+  /// The parameters a restart may change: those that cannot alter the model (geometry,
+  /// resolution, materials, numerics), only how far it runs and what it writes.  Every other
+  /// difference from the checkpoint's parameters is refused (main.cc).  Default: Output/*.
+  virtual std::vector<std::string> restart_free_parameters() const;
   virtual void save_state(StateArchive& /*archive*/) const {}
   virtual void load_state(const StateArchive& /*archive*/) {}
 
@@ -85,6 +92,10 @@ public:
   sph::ParticleSystem<2>* particles() override { return system_.get(); }
   double end_time() const override { return time_.end_time; }
   const OutputParameters& output() const override { return output_; }
+  /// Time/min_dt <= Time/max_dt.
+  void check_common() const override;
+  /// Output/* and Time/end_time.
+  std::vector<std::string> restart_free_parameters() const override;
 
 protected:
   /// Declares Time, Kernel and Output (a scene calls it from declare()).

@@ -133,11 +133,19 @@ std::string parse_choice(const std::string& path, const std::string& text,
 std::vector<double> parse_reals(const std::string& path, const std::string& text,
                                 const std::string& unit, const Range& range, int size) {
   std::vector<double> out;
-  std::stringstream ss(text);
-  std::string item;
-  while (std::getline(ss, item, ','))
-    if (!trim(item).empty())
+  if (!trim(text).empty()) {                   // an empty text is the empty list
+    const std::string list = trim(text) + ","; // getline drops a trailing empty entry
+    std::stringstream ss(list);
+    std::string item;
+    while (std::getline(ss, item, ',')) {
+      if (trim(item).empty())
+        throw InputError("Parameter '" + path + "' = '" + trim(text) + "': entry " +
+                         std::to_string(out.size() + 1) +
+                         " is empty; expected comma-separated values" + unit_suffix(unit) + " in " +
+                         range.to_string() + ".");
       out.push_back(parse_real(path, item, unit, range));
+    }
+  }
   if (size > 0 && static_cast<int>(out.size()) != size)
     throw InputError("Parameter '" + path + "' = '" + trim(text) + "' must be a list of " +
                      std::to_string(size) + " comma-separated values" + unit_suffix(unit) + ".");

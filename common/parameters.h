@@ -115,7 +115,8 @@ bool parse_flag(const std::string& path, const std::string& text);
 /// Checks that `text` is one of `options`.
 std::string parse_choice(const std::string& path, const std::string& text,
                          const std::vector<std::string>& options);
-/// Parses a comma-separated list of reals.
+/// Parses a comma-separated list of reals (an empty text is the empty list; an empty entry, as
+/// in "7,,27" or "7,27,", is refused by its position).
 std::vector<double> parse_reals(const std::string& path, const std::string& text,
                                 const std::string& unit, const Range& range, int size);
 /// Throws the standard out-of-range message for a value that fails a check which depends on

@@ -28,6 +28,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <iostream>
 #include <limits>
 #include <omp.h>
 
@@ -110,9 +111,15 @@ public:
     structure_.check();
     check_block();
     (void)sinking_end_time(); // a schedule that never reaches final_depth is refused here
-    if (soil_.porosity <= 0)
-      throw_out_of_range("Soil/porosity", soil_.porosity, Range::open(0, 1), "-",
-                         "a saturated soil needs pores");
+    check_saturated_soil(soil_, mixture_);
+    check_excavation();
+  }
+
+  /// Output/* and these may change at a restart (main.cc): the end depth, the band statistics.
+  std::vector<std::string> restart_free_parameters() const override {
+    auto keys = ParticleScene::restart_free_parameters();
+    keys.insert(keys.end(), {"Caisson/final_depth", "Caisson/report_band"});
+    return keys;
   }
 
   /// The time at which the schedule brings the blade to final_depth (computed once, in build()).
@@ -248,6 +255,9 @@ private:
   void declare_caisson(ParameterVisitor& v);
   /// The soil block, the caisson and the final depth fit together (InputError otherwise).
   void check_block() const;
+  /// The excavation level against the blade (InputError), the report depths and the start of
+  /// the excavation against the final depth (warnings: nothing is removed or reported there).
+  void check_excavation() const;
   /// The time at which the schedule brings the blade to final_depth (bisection on the exact
   /// integral of the schedule); InputError if it never does.
   double sinking_end_time() const;
@@ -392,6 +402,30 @@ void CaissonScene::check_block() const {
   if (structure_.motion.mode != coupling::FrameMotionParameters::Mode::prescribed)
     throw InputError("Parameter 'Structure/Motion/mode' = 'free': the caisson scene sinks by a "
                      "prescribed velocity schedule (allowed: prescribed).");
+}
+
+void CaissonScene::check_excavation() const {
+  // Below the tip the level would dig under the blade, outside the well the blade cuts: at most
+  // the blade's own height (its bevel) is allowed; above the caisson top nothing is ever removed.
+  const auto& g = structure_.geometry;
+  const Range level = Range::closed(-g.bevel_height(), g.height);
+  if (!level.contains(excavation_level_))
+    throw_out_of_range("Caisson/excavation_level", excavation_level_, level, "m",
+                       "above the blade tip; below it by at most the blade's height (its bevel, "
+                       "Structure/Geometry/thickness x tan(blade_angle)), at most the caisson "
+                       "height Structure/Geometry/height");
+  std::string beyond;
+  for (double d : report_depths_)
+    if (d > final_depth_ + 0.5 * dx_)
+      beyond += (beyond.empty() ? "" : ", ") + format_real(d);
+  if (!beyond.empty())
+    std::cerr << "warning: Caisson/report_depths " << beyond
+              << " m lie below Caisson/final_depth = " << format_real(final_depth_)
+              << " m: no report is written for them.\n";
+  if (excavate_ && excavation_start_ >= final_depth_)
+    std::cerr << "warning: Caisson/excavation_start = " << format_real(excavation_start_)
+              << " m is not above Caisson/final_depth = " << format_real(final_depth_)
+              << " m: no soil is excavated (Caisson/excavation = true).\n";
 }
 
 double CaissonScene::sinking_end_time() const {

@@ -67,9 +67,13 @@ public:
     if (dx_ > 0.1 * height_)
       throw_out_of_range("Consolidation/dx", dx_, Range::open_closed(0, 0.1 * height_), "m",
                          "at least 10 particles over the height");
-    if (soil_.porosity <= 0)
-      throw_out_of_range("Soil/porosity", soil_.porosity, Range::open(0, 1), "-",
-                         "a saturated soil needs pores");
+    check_saturated_soil(soil_, mixture_);
+    for (double tv : compare_at_)
+      if (tv > end_tv_ * (1 + 1e-9))
+        throw_out_of_range("Consolidation/compare_at", tv, Range::open_closed(0, end_tv_), "-",
+                           "a time factor the run reaches: at most "
+                           "Consolidation/end_time_factor = " +
+                               format_real(end_tv_));
   }
 
   double end_time() const override { return end_tv_ * height_ * height_ / cv(); }

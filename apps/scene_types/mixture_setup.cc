@@ -4,6 +4,16 @@
 
 namespace caisson::app {
 
+void check_saturated_soil(const sph::SoilParameters& soil, const sph::MixtureParameters& mixture) {
+  if (!(soil.porosity > 0))
+    throw_out_of_range("Soil/porosity", soil.porosity, Range::open(0, 1), "-",
+                       "a saturated soil needs pores");
+  if (mixture.min_porosity >= soil.porosity)
+    throw_out_of_range("Mixture/min_porosity", mixture.min_porosity, Range::open(0, soil.porosity),
+                       "-",
+                       "below the initial porosity Soil/porosity = " + format_real(soil.porosity));
+}
+
 void add_saturated_soil(sph::ParticleSystem<2>& sys, const std::vector<sph::Vec<2>>& points,
                         double dx) {
   add_soil(sys, points, dx);

@@ -5,9 +5,17 @@
 
 #include <vector>
 
+#include "sph/mixture/mixture.h"
+#include "sph/soil/soil.h"
 #include "sph/solver/system.h"
 
 namespace caisson::app {
+
+/// The cross-parameter checks of a saturated soil (InputError naming the key): Soil/porosity in
+/// (0, 1) (a saturated soil needs pores), and Mixture/min_porosity, the lower bound of the
+/// interpolated water porosity, below the initial porosity (a bound above it would replace the
+/// porosity of the whole soil from the first step).
+void check_saturated_soil(const sph::SoilParameters& soil, const sph::MixtureParameters& mixture);
 
 /// Adds soil particles at `points` and a water particle at each of them (densities and masses
 /// of the water are set by initialise_saturated).

@@ -48,9 +48,7 @@ public:
       throw_out_of_range("SaturatedColumn/dx", dx_,
                          Range::open_closed(0, 0.25 * std::min(width_, depth_)), "m",
                          "at least 4 particles across the width and the depth");
-    if (soil_.porosity <= 0)
-      throw_out_of_range("Soil/porosity", soil_.porosity, Range::open(0, 1), "-",
-                         "a saturated soil needs pores");
+    check_saturated_soil(soil_, mixture_);
   }
 
   void build() override {

@@ -32,6 +32,7 @@ ParticleSystem<dim>::ParticleSystem(double dx, const KernelParameters& kernel,
   if (!(dx > 0))
     throw_out_of_range(dx_parameter, dx, Range::positive(), "m");
   check_ranges(kernel, "Kernel");
+  time.check("Time");
 }
 
 template <int dim>

@@ -23,6 +23,15 @@ void TimeSteppingParameters::declare(ParameterVisitor& v) {
             "Sort the particles by cell every N steps for memory locality; 0 = never");
 }
 
+void TimeSteppingParameters::check(const std::string& section) const {
+  check_ranges(*this, section);
+  if (min_dt > max_dt)
+    throw_out_of_range(with_section(section, "min_dt"), min_dt, Range::open_closed(0.0, max_dt),
+                       "s",
+                       "at most " + with_section(section, "max_dt") + " = " + format_real(max_dt) +
+                           " s, the largest step");
+}
+
 const TimeStepLimit& TimeStepChoice::limiting() const {
   for (const auto& l : limits)
     if (l.criterion == criterion)

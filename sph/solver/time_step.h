@@ -37,6 +37,8 @@ struct TimeSteppingParameters {
   int reorder_interval = 20;     ///< sort particles by cell every N steps (0 = never)
 
   void declare(ParameterVisitor& v);
+  /// Re-checks the ranges and min_dt <= max_dt (InputError naming "<section>/<key>").
+  void check(const std::string& section = "Time") const;
 };
 
 /// One time-step limit: its criterion, value, and the particle that sets it.

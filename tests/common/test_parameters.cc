@@ -136,3 +136,17 @@ TEST_CASE("trim, with_section and the reader's texts", "[common][parameters]") {
   n.declare(r);
   CHECK(n.label == "caisson run");
 }
+
+TEST_CASE("A list with an empty entry is refused by its position", "[common][parameters]") {
+  const Range positive = Range::positive();
+  CHECK(parse_reals("A/list", "7, 27", "m", positive, 0) == std::vector<double>{7, 27});
+  CHECK(parse_reals("A/list", "  ", "m", positive, 0).empty()); // the empty list
+  CHECK_THROWS_WITH(parse_reals("A/list", "7,,27", "m", positive, 0),
+                    "Parameter 'A/list' = '7,,27': entry 2 is empty; expected comma-separated "
+                    "values [m] in (0, inf).");
+  CHECK_THROWS_WITH(parse_reals("A/list", "7,27,", "m", positive, 0),
+                    Catch::Contains("entry 3 is empty"));
+  CHECK_THROWS_WITH(parse_reals("A/list", ",7", "m", positive, 0),
+                    Catch::Contains("entry 1 is empty"));
+  CHECK_THROWS_AS(parse_reals("A/list", "7, ,27", "m", positive, 0), InputError);
+}

@@ -132,3 +132,16 @@ TEST_CASE("Leapfrog: kick then drift is the update, second order in dt", "[sph][
   CHECK(b.v[0][0] == Approx(b.v_half[0][0] - 1.5 * 1e-3)); // predicted at the integer level
   CHECK(b.rho_half[0] == Approx(1000.0 + 3.0 * 1.5e-3));
 }
+
+TEST_CASE("A smallest step above the largest is refused by name", "[sph][time]") {
+  TimeSteppingParameters p;
+  p.min_dt = 1.0;
+  p.max_dt = 0.1;
+  CHECK_THROWS_WITH(p.check("Time"), "Parameter 'Time/min_dt' = 1 is out of the allowed range "
+                                     "(0, 0.1] [s] (at most Time/max_dt = 0.1 s, the largest "
+                                     "step).");
+  p.min_dt = 0.1; // equal is allowed
+  CHECK_NOTHROW(p.check("Time"));
+  p.max_dt = -1;
+  CHECK_THROWS_WITH(p.check("Time"), Catch::Contains("Parameter 'Time/max_dt' = -1"));
+}
