@@ -13,14 +13,12 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "apps/plot_launcher.h"
 #include "common/error.h"
 #include "common/files.h"
+#include "common/version.h"
 #include "sph/io/checkpoint.h"
 #include "sph/io/particle_output.h"
-
-#ifndef CAISSON_SCRIPTS_DIR
-#define CAISSON_SCRIPTS_DIR "apps/scripts"
-#endif
 
 namespace caisson::app {
 
@@ -109,19 +107,22 @@ struct StepStats {
   }
 };
 
+/// Runs the scene's plot script on the output folder (an argument vector, no shell).
 void make_plots(const Scene& scene, const std::string& out_dir) {
   const std::string script = scene.plot_script();
   if (script.empty())
     return;
-  fs::path path = fs::path(CAISSON_SCRIPTS_DIR) / script;
-  if (!fs::exists(path)) {
+  const std::string dir = plot_scripts_dir();
+  const fs::path path = fs::path(dir.empty() ? "." : dir) / script;
+  if (dir.empty() || !fs::exists(path)) {
     std::cerr << "warning: plot script " << path << " not found; no PNG made\n";
     return;
   }
-  const std::string cmd = "/usr/bin/python3 '" + path.string() + "' '" + out_dir + "'";
-  const int rc = std::system(cmd.c_str());
+  std::string error;
+  const int rc = run_python_script(path.string(), {out_dir}, error);
   if (rc != 0)
-    std::cerr << "warning: plotting failed (" << cmd << " returned " << rc
+    std::cerr << "warning: plotting failed (python3 " << path << " " << fs::path(out_dir) << ": "
+              << (rc < 0 ? error : "exit status " + std::to_string(rc))
               << "); is python3-matplotlib installed? The results are complete without it.\n";
 }
 
@@ -281,10 +282,8 @@ void restore(Scene& scene, const RunOptions& options, LoopState& loop) {
   if (scene.output().checkpoint_interval > 0)
     loop.checkpoints.next =
         std::min(loop.checkpoints.next, sys.time() + scene.output().checkpoint_interval);
-  if (restored.text("run.parameters") != options.parameters_text)
-    std::cerr << "warning: the parameters differ from those of the checkpoint '" << options.restart
-              << "'; the run continues with the new ones (it is then not a bit-for-bit "
-                 "continuation).\n";
+  // main() has compared the parameters with the checkpoint's (apps/run_checks.h): only those
+  // that cannot alter the model may differ.
 }
 
 /// The files a time loop writes as it goes: the time series, the particle outputs and the
@@ -498,6 +497,8 @@ int run_scene(Scene& scene, const RunOptions& options) {
   Json summary = Json::object();
   summary["scene"] = scene.type();
   summary["scene_file"] = options.scene_file;
+  summary["version"] = project_version();
+  summary["git_commit"] = git_commit();
   summary["threads"] = omp_get_max_threads();
   if (!scene.has_time_loop())
     return run_static_scene(scene, options, summary, t0);
