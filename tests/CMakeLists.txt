@@ -2,7 +2,8 @@
 #
 # Each test folder is one executable; a new test file in a folder is picked up automatically.
 # Labels: "unit" for the Catch2 cases, "validation" for scene runs (tests/scenes/), "stability"
-# for the stiff and extreme cases.
+# for the stiff and extreme cases, "input" for the bad-input corpus (tests/input/), "install"
+# for the installed package (tests/install/).
 include(Catch)
 
 # ctest runs tests side by side (-j): each test gets one OpenMP thread (and one TBB thread for
@@ -55,3 +56,7 @@ endif()
 
 # Validation scenes and command-line checks (each adds its own ctest entries with labels).
 add_subdirectory(scenes)
+# The input corpus (label "input": one data file, cases.txt, read by one script).
+add_subdirectory(input)
+# The installed package: install, build a program against it, run it (label "install").
+add_subdirectory(install)

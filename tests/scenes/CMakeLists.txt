@@ -1,7 +1,7 @@
-# Validation scenes (label "validation"), bad-input messages (label "input") and stability
-# cases (label "stability"), all through the caisson-sim executable.  Scenes run at a coarse
+# Validation scenes (label "validation") and stability cases (label "stability"), all through
+# the caisson-sim executable; the bad-input messages are the corpus of tests/input/.  Scenes run at a coarse
 # resolution so that the whole suite stays well inside its time budget.
-set(CAISSON_PYTHON /usr/bin/python3)
+# CAISSON_PYTHON: the interpreter of the checks (the cache entry of apps/CMakeLists.txt)
 set(CAISSON_SCENES ${PROJECT_SOURCE_DIR}/apps/scenes)
 set(CAISSON_CHECK ${CMAKE_CURRENT_SOURCE_DIR}/check_run.py)
 set(CAISSON_EXPECT_FAILURE ${CMAKE_CURRENT_SOURCE_DIR}/expect_failure.py)
@@ -35,7 +35,7 @@ function(caisson_scene_test name scene)
 endfunction()
 
 # caisson_input_test(NAME CODE TEXT args...): caisson-sim args... must exit with CODE and print
-# TEXT (the exact message a user sees).
+# TEXT (the exact message a user sees); used for the runs that must stop as unstable.
 function(caisson_input_test name code text)
   add_test(NAME ${name}
            COMMAND ${CAISSON_PYTHON} ${CAISSON_EXPECT_FAILURE} ${code} ${text} --
@@ -58,35 +58,7 @@ caisson_scene_test(dam_break dam_break.prm
   CHECK --expect "errors.front_rel_l2 < 0.05" --columns front_x,column_height
         --png dam_break_front.png)
 
-# ---- bad input ----------------------------------------------------------------------------
-set(HS ${CAISSON_SCENES}/hydrostatic.prm)
-caisson_input_test(input:negative_density 2
-  "Parameter 'Water/reference_density' = -1000 is out of the allowed range (0, inf) [kg/m^3]."
-  ${HS} --set Water/reference_density=-1000 --output ${CAISSON_TEST_OUT}/bad)
-caisson_input_test(input:smoothing_ratio 2
-  "Parameter 'Kernel/smoothing_ratio' = 5 is out of the allowed range [1, 3]."
-  ${HS} --set Kernel/smoothing_ratio=5 --output ${CAISSON_TEST_OUT}/bad)
-caisson_input_test(input:unknown_key 2
-  "Unknown parameter 'Water/densty' (line 6 of unknown_key.prm) for scene type 'hydrostatic'"
-  ${CMAKE_CURRENT_SOURCE_DIR}/data/unknown_key.prm --output ${CAISSON_TEST_OUT}/bad)
-caisson_input_test(input:unknown_set 2
-  "Unknown parameter 'Water/densty' given with --set"
-  ${HS} --set Water/densty=1 --output ${CAISSON_TEST_OUT}/bad)
-caisson_input_test(input:missing_file 2 "Scene file 'no_such_scene.prm' not found."
-  no_such_scene.prm)
-caisson_input_test(input:not_a_number 2
-  "Parameter 'Hydrostatic/dx' = 'abc' is not a real number; allowed range (0, inf) [m]."
-  ${HS} --set Hydrostatic/dx=abc --output ${CAISSON_TEST_OUT}/bad)
-caisson_input_test(input:fixed_dt 2
-  "The fixed time step Time/fixed_dt = 0.01 s exceeds the stable limit"
-  ${HS} --set Time/fixed_dt=0.01 --output ${CAISSON_TEST_OUT}/bad)
-caisson_input_test(input:scene_type 2 "Parameter 'Scene/type' = 'nope' is not one of:"
-  ${HS} --set Scene/type=nope --output ${CAISSON_TEST_OUT}/bad)
-caisson_input_test(input:checkpoint_unsupported 2
-  "Parameter 'Output/checkpoint_interval' = 1: scene type 'hydrostatic' does not write checkpoints"
-  ${HS} --set Output/checkpoint_interval=1 --output ${CAISSON_TEST_OUT}/bad)
-caisson_input_test(input:restart_missing 2 "Restart: checkpoint 'no_such_checkpoint.h5' not found."
-  ${CAISSON_SCENES}/caisson.prm --restart no_such_checkpoint.h5 --output ${CAISSON_TEST_OUT}/bad)
+# ---- bad input: tests/input/cases.txt (the input corpus, label "input") -------------------
 
 # ---- stability: a run that goes unstable stops with a message naming the cause -------------
 # c_f = 0.3 m/s is far below the flow speed: the water is crushed against the back wall.

@@ -10,14 +10,7 @@ caisson_scene_test(cantilever cantilever.prm
         --png cantilever_convergence.png
   TIMEOUT 300)
 
-# ---- bad input ----------------------------------------------------------------------------
-caisson_input_test(input:cantilever_youngs_modulus 2
-  "Parameter 'Cantilever/youngs_modulus' = -3e+07 is out of the allowed range (0, inf) [Pa]."
-  ${CAISSON_SCENES}/cantilever.prm --set Cantilever/youngs_modulus=-3e7
-  --output ${CAISSON_TEST_OUT}/bad)
-caisson_input_test(input:cantilever_meshes 2
-  "Parameter 'Study/meshes' = '8x3': entry '8x3' has an odd NY; NY must be even"
-  ${CAISSON_SCENES}/cantilever.prm --set Study/meshes=8x3 --output ${CAISSON_TEST_OUT}/bad)
+# (bad input: tests/input/cases.txt)
 
 # ---- FE-SPH coupling ----------------------------------------------------------------------
 # Water column on a clamped elastic plate (validation.md, "Water column on a clamped elastic
