@@ -88,6 +88,16 @@ public:
               const std::vector<std::pair<std::string, Enum>>& options, const std::string& doc);
 };
 
+/// The parameter-file name of an enumeration value: its name in `options`, the list its
+/// ParameterVisitor::choice() declares (empty if it is not in the list).
+template <class Enum>
+std::string choice_name(const std::vector<std::pair<std::string, Enum>>& options, Enum value) {
+  for (const auto& [name, e] : options)
+    if (e == value)
+      return name;
+  return {};
+}
+
 /// RAII helper: `Section s(v, "Water");` enters a subsection and leaves it at scope end.
 class Section {
 public:

@@ -20,10 +20,6 @@ namespace caisson::coupling {
 
 namespace {
 
-std::string with_section(const std::string& section, const std::string& key) {
-  return section.empty() ? key : section + "/" + key;
-}
-
 /// The top-face boundary id of subdivided_hyper_rectangle(..., colorize = true): y = max.
 constexpr dealii::types::boundary_id top_id = 3;
 
@@ -68,7 +64,7 @@ void PlateParameters::declare(ParameterVisitor& v) {
 }
 
 void PlateParameters::check(const std::string& section) const {
-  fem::check_declared_ranges(*this, section);
+  check_ranges(*this, section);
   elastic.check(section);
   if (elastic.gravity.size() != 2)
     throw InputError("Parameter '" + with_section(section, "gravity") + "' = '" +

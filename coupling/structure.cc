@@ -16,19 +16,6 @@ namespace caisson::coupling {
 
 namespace {
 
-std::string trim(const std::string& s) {
-  std::size_t b = 0, e = s.size();
-  while (b < e && std::isspace(static_cast<unsigned char>(s[b])))
-    ++b;
-  while (e > b && std::isspace(static_cast<unsigned char>(s[e - 1])))
-    --e;
-  return s.substr(b, e - b);
-}
-
-std::string with_section(const std::string& section, const std::string& key) {
-  return section.empty() ? key : section + "/" + key;
-}
-
 /// Appends the face a -> b, divided into equal segments no longer than `h`, without its end
 /// vertex (the next face starts there).
 void add_face(InterfacePolyline& p, const std::array<double, 2>& a, const std::array<double, 2>& b,
@@ -118,7 +105,7 @@ void FrameMotionParameters::declare(ParameterVisitor& v) {
 }
 
 void FrameMotionParameters::check(const std::string& section) const {
-  fem::check_declared_ranges(*this, section);
+  check_ranges(*this, section);
   VelocitySchedule::parse(with_section(section, "velocity_schedule"), velocity_schedule,
                           interpolation == Interpolation::linear);
 }
@@ -158,7 +145,7 @@ void FemStructureParameters::declare(ParameterVisitor& v) {
 }
 
 void FemStructureParameters::check(const std::string& section) const {
-  fem::check_declared_ranges(*this, section);
+  check_ranges(*this, section);
   if (dynamics == Dynamics::newmark && relaxation_time > 0)
     throw InputError("Parameter '" + with_section(section, "relaxation_time") +
                      "' = " + format_real(relaxation_time) + " applies to " +
@@ -360,7 +347,7 @@ Structure::Structure(const FrameMotionParameters& motion, const fem::CaissonWall
     : frame_(motion, geometry) {}
 
 std::string Structure::kind_name() const {
-  return fem::choice_name(StructureParameters::kind_options(), kind());
+  return choice_name(StructureParameters::kind_options(), kind());
 }
 
 void Structure::set_contact_forces(const ContactRecords& contacts) {

@@ -13,53 +13,7 @@ namespace {
 
 constexpr double pi = 3.14159265358979323846;
 
-std::string with_section(const std::string& section, const std::string& key) {
-  return section.empty() ? key : section + "/" + key;
-}
-
 } // namespace
-
-// ---- RangeCheckVisitor ------------------------------------------------------------------------
-
-RangeCheckVisitor::RangeCheckVisitor(const std::string& section) {
-  if (!section.empty())
-    path_.push_back(section);
-}
-
-void RangeCheckVisitor::enter(const std::string& name) {
-  path_.push_back(name);
-}
-void RangeCheckVisitor::leave() {
-  path_.pop_back();
-}
-
-void RangeCheckVisitor::real(const std::string& key, double& value, const std::string& unit,
-                             const Range& range, const std::string&) {
-  if (!range.contains(value))
-    throw_out_of_range(path(key), value, range, unit);
-}
-
-void RangeCheckVisitor::integer(const std::string& key, int& value, const Range& range,
-                                const std::string&) {
-  if (!range.contains(static_cast<double>(value)))
-    throw_out_of_range(path(key), static_cast<double>(value), range, "-");
-}
-
-void RangeCheckVisitor::flag(const std::string&, bool&, const std::string&) {}
-
-void RangeCheckVisitor::choice(const std::string& key, std::string& value,
-                               const std::vector<std::string>& options, const std::string&) {
-  parse_choice(path(key), value, options);
-}
-
-void RangeCheckVisitor::text(const std::string&, std::string&, const std::string&) {}
-void RangeCheckVisitor::file(const std::string&, std::string&, const std::string&) {}
-
-void RangeCheckVisitor::reals(const std::string& key, std::vector<double>& value,
-                              const std::string& unit, const Range& range, const std::string&,
-                              int size) {
-  parse_reals(path(key), format_reals(value), unit, range, size);
-}
 
 // ---- ElasticParameters ------------------------------------------------------------------------
 
@@ -92,7 +46,7 @@ void ElasticParameters::declare(ParameterVisitor& v) {
 }
 
 void ElasticParameters::check(const std::string& section) const {
-  check_declared_ranges(*this, section);
+  check_ranges(*this, section);
   if (gravity.size() != 2 && gravity.size() != 3)
     throw InputError("Parameter '" + with_section(section, "gravity") + "' = '" +
                      format_reals(gravity) + "' must be a list of 2 or 3 comma-separated values " +
@@ -128,7 +82,7 @@ double CaissonWallGeometry::bevel_height() const {
 }
 
 void CaissonWallGeometry::check(const std::string& section) const {
-  check_declared_ranges(*this, section);
+  check_ranges(*this, section);
   if (tip_width > thickness)
     throw_out_of_range(with_section(section, "tip_width"), tip_width, Range::closed(0.0, thickness),
                        "m", "must not exceed " + with_section(section, "thickness"));
@@ -174,7 +128,7 @@ void CantileverParameters::declare(ParameterVisitor& v) {
 }
 
 void CantileverParameters::check(const std::string& section) const {
-  check_declared_ranges(*this, section);
+  check_ranges(*this, section);
   if (n_y % 2 != 0)
     throw InputError("Parameter '" + with_section(section, "n_y") + "' = " + std::to_string(n_y) +
                      " must be even (the tip deflection is read at the node y = 0).");

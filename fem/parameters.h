@@ -11,7 +11,6 @@
 /// deal.II.
 
 #include <string>
-#include <utility>
 #include <vector>
 
 #include "common/parameters.h"
@@ -24,16 +23,6 @@ enum class PlaneAssumption { strain, stress };
 /// The linear solver of the FE system (entry `solver`): "direct" (Amesos KLU, factorised once)
 /// or "cg_amg" (CG with an ML algebraic multigrid preconditioner built once).
 enum class LinearSolver { direct, cg_amg };
-
-/// The parameter-file name of an enumeration value: its name in `options`, the list its
-/// ParameterVisitor::choice() declares (empty if it is not in the list).
-template <class Enum>
-std::string choice_name(const std::vector<std::pair<std::string, Enum>>& options, Enum value) {
-  for (const auto& [name, e] : options)
-    if (e == value)
-      return name;
-  return {};
-}
 
 /// Material, discretisation and solver of the linear-elastic structure (section "Structure").
 struct ElasticParameters {
@@ -103,43 +92,5 @@ struct CaissonWallGeometry {
   /// Height of the bevel above the tip [m]: (thickness - tip_width) tan(blade_angle).
   double bevel_height() const;
 };
-
-/// A visitor that checks the current value of every entry against its declared range (and a
-/// choice against its options), with the message a reader gives; `check()` functions run
-/// `declare()` of a copy with it.  Section paths start at `section`.
-class RangeCheckVisitor : public ParameterVisitor {
-public:
-  /// Paths are reported as "<section>/<key>" ("<key>" for an empty section).
-  explicit RangeCheckVisitor(const std::string& section);
-
-  void enter(const std::string& name) override;
-  void leave() override;
-  void real(const std::string& key, double& value, const std::string& unit, const Range& range,
-            const std::string& doc) override;
-  void integer(const std::string& key, int& value, const Range& range,
-               const std::string& doc) override;
-  void flag(const std::string& key, bool& value, const std::string& doc) override;
-  void choice(const std::string& key, std::string& value, const std::vector<std::string>& options,
-              const std::string& doc) override;
-  void text(const std::string& key, std::string& value, const std::string& doc) override;
-  void file(const std::string& key, std::string& value, const std::string& doc) override;
-  void reals(const std::string& key, std::vector<double>& value, const std::string& unit,
-             const Range& range, const std::string& doc, int size = 0) override;
-  using ParameterVisitor::choice;
-
-  /// The path of `key` in the current section.
-  std::string path(const std::string& key) const { return join_path(path_, key); }
-
-private:
-  std::vector<std::string> path_;
-};
-
-/// Runs `declare()` of a copy of `p` through a RangeCheckVisitor (throws InputError).
-template <class Parameters>
-void check_declared_ranges(const Parameters& p, const std::string& section) {
-  Parameters copy = p;
-  RangeCheckVisitor checker(section);
-  copy.declare(checker);
-}
 
 } // namespace caisson::fem

@@ -219,7 +219,7 @@ public:
         "Timoshenko-Goodier cantilever tip deflection P L^3/(3 E I) + (4 + 5 nu) P D^2 L/(24 E "
         "I) (validation.md section 6; plane strain with E/(1 - nu^2), nu/(1 - nu)); support at "
         "x = 0: " +
-        fem::choice_name(fem::CantileverParameters::clamp_options(), beam_.clamp);
+        choice_name(fem::CantileverParameters::clamp_options(), beam_.clamp);
     summary["fe_degree"] = beam_.fe_degree;
     summary["convergence"] = conv;
     // The keys every run's summary has (check_run.py): an FE-only run moves no particles.

@@ -136,3 +136,21 @@ TEST_CASE("trim, with_section and the reader's texts", "[common][parameters]") {
   n.declare(r);
   CHECK(n.label == "caisson run");
 }
+
+TEST_CASE("A choice read as an enum, and the name of an enum value", "[common][parameters]") {
+  enum class Colour { red, green, blue };
+  const std::vector<std::pair<std::string, Colour>> options{
+      {"red", Colour::red}, {"green", Colour::green}, {"blue", Colour::blue}};
+  CHECK(choice_name(options, Colour::green) == "green");
+  CHECK(choice_name({{"red", Colour::red}}, Colour::blue).empty());
+  struct Chosen {
+    Colour colour = Colour::red;
+    std::vector<std::pair<std::string, Colour>> options;
+    void declare(ParameterVisitor& v) { v.choice("colour", colour, options, "a colour"); }
+  } c{Colour::red, options};
+  MapParameterReader r(std::map<std::string, std::string>{{"colour", " blue "}});
+  c.declare(r);
+  CHECK(c.colour == Colour::blue);
+  CHECK(choice_name(options, c.colour) == "blue");
+  CHECK_NOTHROW(check_ranges(c, "Scene"));
+}
