@@ -31,33 +31,21 @@ std::string sizes(std::size_t got, std::size_t expected) {
   return "has " + std::to_string(got) + " entries, expected " + std::to_string(expected);
 }
 
-Range spreading_length_range() {
-  return Range::positive();
-}
-Range max_normal_angle_range() {
-  return Range::open_closed(90, 180);
-}
-
 } // namespace
 
 // ---- parameters -------------------------------------------------------------------------------
 
 void ForceMappingParameters::declare(ParameterVisitor& v) {
-  v.real("spreading_length", spreading_length, "m", spreading_length_range(),
+  v.real("spreading_length", spreading_length, "m", Range::positive(),
          "Spreading length h of a contact force along the structure boundary; the support "
          "radius is 2h (about 1-2 particle spacings)");
-  v.real("max_normal_angle", max_normal_angle, "deg", max_normal_angle_range(),
+  v.real("max_normal_angle", max_normal_angle, "deg", Range::open_closed(90, 180),
          "Boundary faces whose normal turns by more than this from the normal of the face "
          "nearest the contact point are left out of its support (the far side of a thin wall)");
 }
 
 void ForceMappingParameters::check(const std::string& section) const {
-  if (!spreading_length_range().contains(spreading_length))
-    throw_out_of_range(section + "/spreading_length", spreading_length, spreading_length_range(),
-                       "m");
-  if (!max_normal_angle_range().contains(max_normal_angle))
-    throw_out_of_range(section + "/max_normal_angle", max_normal_angle, max_normal_angle_range(),
-                       "deg");
+  check_ranges(*this, section);
 }
 
 // ---- ForceMapping: faces and search grid ------------------------------------------------------

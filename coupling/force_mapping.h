@@ -87,8 +87,8 @@ struct ForceMappingParameters {
   double max_normal_angle = 150; ///< faces whose normal turns more than this are left out [deg]
 
   void declare(ParameterVisitor& v);
-  /// Re-checks the ranges (for structs filled in code); throws InputError naming
-  /// `section` + "/" + key.
+  /// Re-checks the declared ranges (for structs filled in code, check_ranges()); throws
+  /// InputError naming `section` + "/" + key.
   void check(const std::string& section = "Coupling/Force mapping") const;
 };
 

@@ -65,19 +65,7 @@ void MixtureParameters::declare(ParameterVisitor& v) {
 }
 
 void MixtureParameters::check() const {
-  if (!Range::positive().contains(hydraulic_conductivity))
-    throw_out_of_range("Mixture/hydraulic_conductivity", hydraulic_conductivity, Range::positive(),
-                       "m/s");
-  if (!Range::open(0.0, 1.0).contains(min_porosity))
-    throw_out_of_range("Mixture/min_porosity", min_porosity, Range::open(0.0, 1.0), "-");
-  if (!Range::open(0.0, 1e-2).contains(solver_tolerance))
-    throw_out_of_range("Mixture/solver_tolerance", solver_tolerance, Range::open(0.0, 1e-2), "-");
-  if (!Range::closed(0.5, 4.0).contains(drag_block_size))
-    throw_out_of_range("Mixture/drag_block_size", drag_block_size, Range::closed(0.5, 4.0),
-                       "particle spacings");
-  if (!Range::closed(0.0, 2.0).contains(drag_block_overlap))
-    throw_out_of_range("Mixture/drag_block_overlap", drag_block_overlap, Range::closed(0.0, 2.0),
-                       "particle spacings");
+  check_ranges(*this, "Mixture");
 }
 
 template <int dim>
