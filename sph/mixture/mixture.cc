@@ -42,14 +42,14 @@ void MixtureParameters::declare(ParameterVisitor& v) {
            {{"block", DragPreconditioner::block}, {"jacobi", DragPreconditioner::jacobi}},
            "Preconditioner of the cg drag solve: block (block Jacobi over cells of "
            "drag_block_size particle spacings, both phases together, each block factorised "
-           "exactly; ~10 times fewer iterations) or jacobi (the diagonal)");
+           "exactly; far fewer iterations, docs/performance.md) or jacobi (the diagonal)");
   v.real("drag_block_size", drag_block_size, "particle spacings", Range::closed(0.5, 4.0),
          "Edge of the block preconditioner's cells (2: 2 x 2 cells of both phases in 2D)");
   v.real("drag_block_overlap", drag_block_overlap, "particle spacings", Range::closed(0.0, 2.0),
          "Overlap of the block preconditioner's cells: every unknown joins each cell whose box "
          "grown by this much on every side holds it (additive Schwarz); 0 = disjoint blocks "
-         "(block Jacobi).  1 cuts the iterations ~10x at k = 1e-9 m/s after excavation, at ~3x "
-         "the cost per iteration");
+         "(block Jacobi).  An overlap pays for very small k (1e-9 m/s, after excavation), not at "
+         "the default k; iteration counts and costs: docs/performance.md");
   v.integer("max_iterations", max_iterations, Range::closed(1, 1e6),
             "Largest number of iterations of the implicit drag solve");
   v.real("min_water_completeness", min_water_completeness, "-", Range::closed(0.0, 1.0),
