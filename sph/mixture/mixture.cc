@@ -124,8 +124,7 @@ template <int dim>
 void MixtureModel<dim>::compute_pore_pressure(
     SoilPhase<dim>& soil, const WaterPhase<dim>& water, const WallPhase<dim>* walls,
     const CellGrid<dim>& grid, const CellList<dim>& water_cells, const CellList<dim>& soil_cells,
-    const CellList<dim>* /*wall_cells*/, const WendlandC2<dim>& kernel,
-    const WaterModel<dim>& water_model) {
+    const WendlandC2<dim>& kernel, const WaterModel<dim>& water_model) {
   const std::size_t ns = soil.size();
   const long nsl = static_cast<long>(ns);
   soil.resize_fields(true);
@@ -247,8 +246,7 @@ void MixtureModel<dim>::add_wall_drag_rows(const SoilPhase<dim>& soil, const Wat
 }
 
 template <int dim>
-void MixtureModel<dim>::add_interaction(SoilPhase<dim>& soil, WaterPhase<dim>& water,
-                                        const WallPhase<dim>* /*walls*/) const {
+void MixtureModel<dim>::add_interaction(SoilPhase<dim>& soil, WaterPhase<dim>& water) const {
   const std::size_t ns = soil.size(), nw = water.size();
   const long nsl = static_cast<long>(ns);
   const double inv_rho_s = 1.0 / grain_density_;
@@ -274,8 +272,7 @@ void MixtureModel<dim>::add_interaction(SoilPhase<dim>& soil, WaterPhase<dim>& w
 }
 
 template <int dim>
-void MixtureModel<dim>::solve_drag(SoilPhase<dim>& soil, WaterPhase<dim>& water,
-                                   const WallPhase<dim>* /*walls*/, double kick) {
+void MixtureModel<dim>::solve_drag(SoilPhase<dim>& soil, WaterPhase<dim>& water, double kick) {
   if (params_.drag != DragIntegration::implicit || kick <= 0)
     return;
   const std::size_t ns = soil.size(), nw = water.size(), n = ns + nw;

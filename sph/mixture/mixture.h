@@ -152,18 +152,15 @@ public:
   void compute_pore_pressure(SoilPhase<dim>& soil, const WaterPhase<dim>& water,
                              const WallPhase<dim>* walls, const CellGrid<dim>& grid,
                              const CellList<dim>& water_cells, const CellList<dim>& soil_cells,
-                             const CellList<dim>* wall_cells, const WendlandC2<dim>& kernel,
-                             const WaterModel<dim>& water_model);
+                             const WendlandC2<dim>& kernel, const WaterModel<dim>& water_model);
 
   /// After both phases' own rates: the pore-pressure term of eq 18 in the soil's acceleration,
   /// and (explicit drag) the drag in both phases' accelerations.
-  void add_interaction(SoilPhase<dim>& soil, WaterPhase<dim>& water,
-                       const WallPhase<dim>* walls) const;
+  void add_interaction(SoilPhase<dim>& soil, WaterPhase<dim>& water) const;
 
   /// Implicit drag over the kick interval: call after both phases' kick; updates v_half of both
   /// and adds the drag's contribution to their accelerations (used by the prediction).
-  void solve_drag(SoilPhase<dim>& soil, WaterPhase<dim>& water, const WallPhase<dim>* walls,
-                  double kick);
+  void solve_drag(SoilPhase<dim>& soil, WaterPhase<dim>& water, double kick);
 
   /// The relaxation time min_k m_k / (B^T D B)_kk of the last operator [s] (the explicit drag
   /// limit).

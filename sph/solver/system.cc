@@ -188,7 +188,7 @@ const SystemRates& ParticleSystem<dim>::compute_rates() {
   }
   if (mixture)
     mixture->compute_pore_pressure(*soil, *water, walls.get(), grid_, water_cells_, soil_cells_,
-                                   walls ? &wall_cells_ : nullptr, kernel_, *water_model);
+                                   kernel_, *water_model);
   if (soil) {
     if (walls)
       soil_model->extrapolate_to_walls(*walls, *soil, grid_, soil_cells_, kernel_);
@@ -196,7 +196,7 @@ const SystemRates& ParticleSystem<dim>::compute_rates() {
                                             walls ? &wall_cells_ : nullptr, kernel_);
   }
   if (mixture)
-    mixture->add_interaction(*soil, *water, walls.get());
+    mixture->add_interaction(*soil, *water);
   timers_.interactions += seconds_since(t0);
   return rates_;
 }
@@ -263,7 +263,7 @@ void ParticleSystem<dim>::integrate(double dt, const std::string& criterion) {
   if (soil)
     leapfrog_kick(*soil, dt_prev_, dt);
   if (mixture)
-    mixture->solve_drag(*soil, *water, walls.get(), 0.5 * (dt_prev_ + dt));
+    mixture->solve_drag(*soil, *water, 0.5 * (dt_prev_ + dt));
   if (water)
     leapfrog_drift(*water, dt);
   if (soil)

@@ -110,7 +110,7 @@ TEST_CASE("The drag conserves momentum and leaves co-moving motion alone", "[sph
   }
   const auto before_soil = s.soil->v_half;
   const Vec<2> p0 = momentum(s);
-  s.mixture->solve_drag(*s.soil, *s.water, nullptr, 1e-3);
+  s.mixture->solve_drag(*s.soil, *s.water, 1e-3);
   double change = 0;
   for (std::size_t i = 0; i < s.soil->size(); ++i)
     change = std::max(change, (s.soil->v_half[i] - before_soil[i]).norm());
@@ -121,7 +121,7 @@ TEST_CASE("The drag conserves momentum and leaves co-moving motion alone", "[sph
   for (std::size_t a = 0; a < s.water->size(); ++a)
     s.water->v_half[a] += Vec<2>(0.0, 0.01);
   const Vec<2> p1 = momentum(s);
-  s.mixture->solve_drag(*s.soil, *s.water, nullptr, 1e-3);
+  s.mixture->solve_drag(*s.soil, *s.water, 1e-3);
   CHECK((momentum(s) - p1).norm() < 1e-12 * p1.norm());
   double rel = 0;
   for (std::size_t i = 0; i < s.soil->size(); ++i)
@@ -148,7 +148,7 @@ TEST_CASE("Implicit drag reaches the Darcy balance for any step", "[sph][mixture
         s.water->v_half[a][1] += dt * F;
       // soil and water together carry the force: remove the mean motion (a frame that
       // accelerates with the mixture) so that only the relative velocity remains
-      s.mixture->solve_drag(*s.soil, *s.water, nullptr, dt);
+      s.mixture->solve_drag(*s.soil, *s.water, dt);
       Vec<2> p = momentum(s);
       double m = 0;
       for (std::size_t i = 0; i < s.soil->size(); ++i)
@@ -212,7 +212,7 @@ TEST_CASE("The CG drag solve agrees with the direct (LDL^T) solve", "[sph][mixtu
       v = Vec<2>(rnd(), rnd());
     s.update_neighbours();
     s.compute_rates();
-    s.mixture->solve_drag(*s.soil, *s.water, nullptr, 1e-3);
+    s.mixture->solve_drag(*s.soil, *s.water, 1e-3);
     iterations[k] = s.mixture->report().iterations;
     blocks[k] = s.mixture->report().blocks;
     largest[k] = s.mixture->report().largest_block;
