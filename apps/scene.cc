@@ -30,10 +30,10 @@ sph::TimeStepChoice Scene::step() {
   return choice;
 }
 
-void ParticleScene::declare_common(ParameterVisitor& v) {
+void ParticleScene::declare_common(ParameterVisitor& v, const std::string& end_time_doc) {
   {
     Section s(v, "Time");
-    time_.declare(v);
+    time_.declare(v, end_time_doc);
   }
   {
     Section s(v, "Kernel");

@@ -87,8 +87,9 @@ public:
   const OutputParameters& output() const override { return output_; }
 
 protected:
-  /// Declares Time, Kernel and Output (a scene calls it from declare()).
-  void declare_common(ParameterVisitor& v);
+  /// Declares Time, Kernel and Output (a scene calls it from declare()).  A scene whose
+  /// end_time() does not use Time/end_time says so in `end_time_doc`, the entry's documentation.
+  void declare_common(ParameterVisitor& v, const std::string& end_time_doc = "");
   /// Creates the particle system with spacing dx, the value of the parameter `dx_parameter`
   /// ("Caisson/dx").
   void make_system(double dx, const std::string& dx_parameter);

@@ -70,7 +70,7 @@ public:
     structure_.geometry.height = 48.0; // the paper gives no height: 12 m above the soil at 36 m
     structure_.motion.tip_position = {43.2, 108.0};
     structure_.motion.velocity_schedule = "0:-1";
-    time_.end_time = 36.0; // replaced by the time the schedule needs to reach final_depth
+    time_.end_time = 36.0; // not used: end_time() is the time the schedule takes to final_depth
     output_.particle_interval = 3.0;
     output_.timeseries_interval = 0.1;
     output_.checkpoint_interval = 6.0; // every 6 m of sinking at 1 m/s (--restart)
@@ -103,7 +103,9 @@ public:
       Section s(v, "Structure");
       structure_.declare(v);
     }
-    declare_common(v);
+    declare_common(v, "Not used by the caisson scene (it ends when the velocity schedule, "
+                      "Structure/Motion/velocity_schedule, has brought the blade tip to "
+                      "Caisson/final_depth): simulated end time");
   }
 
   void check() const override {

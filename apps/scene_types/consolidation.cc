@@ -60,7 +60,8 @@ public:
       Section s(v, "Mixture");
       mixture_.declare(v);
     }
-    declare_common(v);
+    declare_common(v, "Not used by the consolidation scene (it ends at the time factor "
+                      "Consolidation/end_time_factor, t = T_v H^2 / c_v): simulated end time");
   }
 
   void check() const override {

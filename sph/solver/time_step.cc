@@ -6,8 +6,9 @@
 
 namespace caisson::sph {
 
-void TimeSteppingParameters::declare(ParameterVisitor& v) {
-  v.real("end_time", end_time, "s", Range::positive(), "Simulated end time");
+void TimeSteppingParameters::declare(ParameterVisitor& v, const std::string& end_time_doc) {
+  v.real("end_time", end_time, "s", Range::positive(),
+         end_time_doc.empty() ? "Simulated end time" : end_time_doc);
   v.real("acoustic_factor", acoustic_factor, "-", Range::open_closed(0.0, 1.0),
          "Courant number C_a of the acoustic criterion dt <= C_a h / (c + |v|)");
   v.real("force_factor", force_factor, "-", Range::open_closed(0.0, 1.0),

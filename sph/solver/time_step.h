@@ -36,7 +36,9 @@ struct TimeSteppingParameters {
   double min_dt = 1e-12;         ///< a step below this stops the run as unstable [s]
   int reorder_interval = 20;     ///< sort particles by cell every N steps (0 = never)
 
-  void declare(ParameterVisitor& v);
+  /// Declares (or reads) every entry; a non-empty `end_time_doc` replaces the documentation of
+  /// end_time (for a scene that takes its end time from other parameters and ignores it).
+  void declare(ParameterVisitor& v, const std::string& end_time_doc = "");
 };
 
 /// One time-step limit: its criterion, value, and the particle that sets it.

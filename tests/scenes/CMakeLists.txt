@@ -87,6 +87,10 @@ caisson_input_test(input:checkpoint_unsupported 2
   ${HS} --set Output/checkpoint_interval=1 --output ${CAISSON_TEST_OUT}/bad)
 caisson_input_test(input:restart_missing 2 "Restart: checkpoint 'no_such_checkpoint.h5' not found."
   ${CAISSON_SCENES}/caisson.prm --restart no_such_checkpoint.h5 --output ${CAISSON_TEST_OUT}/bad)
+# The caisson ends at Caisson/final_depth, not at Time/end_time: its printed documentation says
+# so (the entry is kept, so that every parameters.prm of an earlier run still reads).
+caisson_input_test(input:caisson_end_time_doc 0 "Not used by the caisson scene"
+  ${CAISSON_SCENES}/caisson.prm --print-parameters)
 
 # ---- stability: a run that goes unstable stops with a message naming the cause -------------
 # c_f = 0.3 m/s is far below the flow speed: the water is crushed against the back wall.
