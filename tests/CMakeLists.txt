@@ -53,5 +53,14 @@ if(MPIEXEC_EXECUTABLE AND TARGET test_fem)
                                                       ENVIRONMENT "${CAISSON_TEST_ENVIRONMENT}")
 endif()
 
+set(CAISSON_PYTHON /usr/bin/python3)
+
+# No function body in common/, sph/, fem/, coupling/ and apps/ is longer than 150 lines
+# (issue 17; scripts/function_lengths.py lists the ones that are).
+add_test(NAME function_lengths
+         COMMAND ${CAISSON_PYTHON} ${PROJECT_SOURCE_DIR}/scripts/function_lengths.py
+                 --max-lines 150)
+set_tests_properties(function_lengths PROPERTIES LABELS unit TIMEOUT 60)
+
 # Validation scenes and command-line checks (each adds its own ctest entries with labels).
 add_subdirectory(scenes)

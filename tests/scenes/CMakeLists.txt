@@ -1,7 +1,6 @@
 # Validation scenes (label "validation"), bad-input messages (label "input") and stability
 # cases (label "stability"), all through the caisson-sim executable.  Scenes run at a coarse
 # resolution so that the whole suite stays well inside its time budget.
-set(CAISSON_PYTHON /usr/bin/python3)
 set(CAISSON_SCENES ${PROJECT_SOURCE_DIR}/apps/scenes)
 set(CAISSON_CHECK ${CMAKE_CURRENT_SOURCE_DIR}/check_run.py)
 set(CAISSON_EXPECT_FAILURE ${CMAKE_CURRENT_SOURCE_DIR}/expect_failure.py)
