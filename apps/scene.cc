@@ -19,6 +19,14 @@ void OutputParameters::declare(ParameterVisitor& v) {
             "Number of the newest checkpoints kept (older ones are deleted)");
 }
 
+Motion& Motion::add(const sph::ParticleArrays<2>& phase) {
+  for (std::size_t i = 0; i < phase.size(); ++i) {
+    kinetic_energy += 0.5 * phase.m[i] * phase.v[i].squaredNorm();
+    max_speed = std::max(max_speed, phase.v[i].norm());
+  }
+  return *this;
+}
+
 sph::TimeStepChoice Scene::step() {
   auto& sys = *particles();
   sys.update_neighbours();

@@ -78,6 +78,15 @@ std::vector<std::string> scene_types();
 /// Creates a scene by type; throws InputError for an unknown type.
 std::unique_ptr<Scene> make_scene(const std::string& type);
 
+/// The kinetic energy sum m |v|^2 / 2 [J/m] and the largest speed |v| [m/s] of particle phases,
+/// for a scene's time series: `Motion().add(soil).add(water)`.
+struct Motion {
+  double kinetic_energy = 0;
+  double max_speed = 0;
+  /// Adds the particles of `phase` (integer-level velocities), in index order.
+  Motion& add(const sph::ParticleArrays<2>& phase);
+};
+
 /// The parameters every particle scene has (sections Time, Kernel, Output, Gravity) and the
 /// particle system they build; scenes derive from it.
 class ParticleScene : public Scene {

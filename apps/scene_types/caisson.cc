@@ -83,18 +83,7 @@ public:
       Section s(v, "Caisson");
       declare_caisson(v);
     }
-    {
-      Section s(v, "Soil");
-      soil_.declare(v);
-    }
-    {
-      Section s(v, "Water");
-      water_.declare(v);
-    }
-    {
-      Section s(v, "Mixture");
-      mixture_.declare(v);
-    }
+    declare_saturated(v, soil_, water_, mixture_);
     {
       Section s(v, "Contact");
       contact_.declare(v);

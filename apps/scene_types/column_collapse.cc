@@ -89,17 +89,13 @@ public:
   }
 
   std::vector<double> values() override {
-    const auto& s = *system_->soil;
-    double ke = 0, vmax = 0;
-    for (std::size_t i = 0; i < s.size(); ++i) {
-      ke += 0.5 * s.m[i] * s.v[i].squaredNorm();
-      vmax = std::max(vmax, s.v[i].norm());
-    }
+    const Motion motion = Motion().add(*system_->soil);
+    const double vmax = motion.max_speed;
     if (std::isnan(initial_angle_) && vmax > 0.5 * std::sqrt(gravity_ * height_)) {
       initial_angle_ = sliding_wedge_angle(0.2 * vmax);
       initial_angle_time_ = system_->time();
     }
-    return {runout(), final_height(), runout_particle(), ke, vmax};
+    return {runout(), final_height(), runout_particle(), motion.kinetic_energy, vmax};
   }
 
   void finish(const std::string& out_dir, Json& summary) override {

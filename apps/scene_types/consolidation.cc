@@ -48,18 +48,7 @@ public:
                sph::wall_slip_options({sph::WallSlip::free_slip, sph::WallSlip::no_slip}),
                "Condition of both phases on the side walls");
     }
-    {
-      Section s(v, "Soil");
-      soil_.declare(v);
-    }
-    {
-      Section s(v, "Water");
-      water_.declare(v);
-    }
-    {
-      Section s(v, "Mixture");
-      mixture_.declare(v);
-    }
+    declare_saturated(v, soil_, water_, mixture_);
     declare_common(v, "Not used by the consolidation scene (it ends at the time factor "
                       "Consolidation/end_time_factor, t = T_v H^2 / c_v): simulated end time");
   }
@@ -135,12 +124,7 @@ public:
       u_t_.push_back(tv);
       u_measured_.push_back(1.0 - u_mean);
     }
-    double ke = 0;
-    for (std::size_t i = 0; i < s.size(); ++i)
-      ke += 0.5 * s.m[i] * s.v[i].squaredNorm();
-    const auto& w = *system_->water;
-    for (std::size_t a = 0; a < w.size(); ++a)
-      ke += 0.5 * w.m[a] * w.v[a].squaredNorm();
+    const double ke = Motion().add(s).add(*system_->water).kinetic_energy;
     return {tv,
             1.0 - u_mean,
             reference::terzaghi_degree(tv),

@@ -164,7 +164,7 @@ public:
             -plate_->contact_resultant().force[1],
             water_weight_,
             static_cast<double>(system_->contacts().size()),
-            kinetic_energy()};
+            Motion().add(*system_->water).kinetic_energy};
   }
 
   void finish(const std::string& out_dir, Json& summary) override {
@@ -233,15 +233,6 @@ private:
     for (std::size_t i = 0; i < w.size(); ++i)
       p += w.m[i] * w.v_half[i][1];
     return p;
-  }
-
-  /// The kinetic energy of the water [J/m].
-  double kinetic_energy() const {
-    const auto& w = *system_->water;
-    double e = 0;
-    for (std::size_t i = 0; i < w.size(); ++i)
-      e += 0.5 * w.m[i] * w.v[i].squaredNorm();
-    return e;
   }
 
   // MPI first: destroyed after the plate (members are destroyed in reverse order).

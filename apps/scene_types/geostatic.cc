@@ -72,14 +72,9 @@ public:
   }
 
   std::vector<double> values() override {
-    const auto& s = *system_->soil;
-    double ke = 0, vmax = 0;
-    for (std::size_t i = 0; i < s.size(); ++i) {
-      ke += 0.5 * s.m[i] * s.v[i].squaredNorm();
-      vmax = std::max(vmax, s.v[i].norm());
-    }
+    const Motion motion = Motion().add(*system_->soil);
     const auto e = errors();
-    return {ke, vmax, e[0], e[1], e[2]};
+    return {motion.kinetic_energy, motion.max_speed, e[0], e[1], e[2]};
   }
 
   void finish(const std::string& out_dir, Json& summary) override {

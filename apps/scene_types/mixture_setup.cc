@@ -4,6 +4,22 @@
 
 namespace caisson::app {
 
+void declare_saturated(ParameterVisitor& v, sph::SoilParameters& soil, sph::WaterParameters& water,
+                       sph::MixtureParameters& mixture) {
+  {
+    Section s(v, "Soil");
+    soil.declare(v);
+  }
+  {
+    Section s(v, "Water");
+    water.declare(v);
+  }
+  {
+    Section s(v, "Mixture");
+    mixture.declare(v);
+  }
+}
+
 void add_saturated_soil(sph::ParticleSystem<2>& sys, const std::vector<sph::Vec<2>>& points,
                         double dx) {
   add_soil(sys, points, dx);

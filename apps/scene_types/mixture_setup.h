@@ -9,6 +9,10 @@
 
 namespace caisson::app {
 
+/// Declares the sections Soil, Water and Mixture (in this order) of a saturated-soil scene.
+void declare_saturated(ParameterVisitor& v, sph::SoilParameters& soil, sph::WaterParameters& water,
+                       sph::MixtureParameters& mixture);
+
 /// Adds soil particles at `points` and a water particle at each of them (densities and masses
 /// of the water are set by initialise_saturated).
 void add_saturated_soil(sph::ParticleSystem<2>& sys, const std::vector<sph::Vec<2>>& points,

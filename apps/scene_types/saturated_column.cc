@@ -28,18 +28,7 @@ public:
       v.real("depth", depth_, "m", Range::positive(), "Thickness H of the soil layer");
       v.real("dx", dx_, "m", Range::positive(), "Particle spacing (both phases)");
     }
-    {
-      Section s(v, "Soil");
-      soil_.declare(v);
-    }
-    {
-      Section s(v, "Water");
-      water_.declare(v);
-    }
-    {
-      Section s(v, "Mixture");
-      mixture_.declare(v);
-    }
+    declare_saturated(v, soil_, water_, mixture_);
     declare_common(v);
   }
 
@@ -73,11 +62,7 @@ public:
   }
 
   std::vector<double> values() override {
-    double ke = 0;
-    for (std::size_t i = 0; i < system_->soil->size(); ++i)
-      ke += 0.5 * system_->soil->m[i] * system_->soil->v[i].squaredNorm();
-    for (std::size_t a = 0; a < system_->water->size(); ++a)
-      ke += 0.5 * system_->water->m[a] * system_->water->v[a].squaredNorm();
+    const double ke = Motion().add(*system_->soil).add(*system_->water).kinetic_energy;
     const auto e = errors();
     return {ke, e[0], e[2], static_cast<double>(system_->mixture->report().iterations)};
   }
