@@ -43,6 +43,18 @@ def blank(text, start, end):
     return re.sub(r"[^\n]", " ", text[start:end])
 
 
+def end_of_quoted(text, i):
+    """The offset after the string or character literal that opens at `text[i]` (its quote)."""
+    j = i + 1
+    while j < len(text) and text[j] != text[i]:
+        if text[j] == "\\":
+            j += 1
+        elif text[j] == "\n":
+            raise ParseError("unterminated literal at offset %d" % i)
+        j += 1
+    return j + 1
+
+
 def strip_code(text):
     """The text with comments, literals and preprocessor lines blanked (newlines kept)."""
     out = []
@@ -96,14 +108,7 @@ def strip_code(text):
                     raise ParseError("unterminated raw string at offset %d" % i)
                 j += len(close)
             else:
-                j = i + 1
-                while j < n and text[j] != '"':
-                    if text[j] == "\\":
-                        j += 1
-                    elif text[j] == "\n":
-                        raise ParseError("unterminated string at offset %d" % i)
-                    j += 1
-                j += 1
+                j = end_of_quoted(text, i)
             out.append('"' + blank(text, i + 1, j - 1) + '"')
             i = j
             continue
@@ -117,14 +122,7 @@ def strip_code(text):
                 out.append(" ")
                 i += 1
                 continue
-            j = i + 1
-            while j < n and text[j] != "'":
-                if text[j] == "\\":
-                    j += 1
-                elif text[j] == "\n":
-                    raise ParseError("unterminated character literal at offset %d" % i)
-                j += 1
-            j += 1
+            j = end_of_quoted(text, i)
             out.append("'" + blank(text, i + 1, j - 1) + "'")
             i = j
             continue
