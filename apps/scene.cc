@@ -19,6 +19,14 @@ void OutputParameters::declare(ParameterVisitor& v) {
             "Number of the newest checkpoints kept (older ones are deleted)");
 }
 
+Motion& Motion::add(const sph::ParticleArrays<2>& phase) {
+  for (std::size_t i = 0; i < phase.size(); ++i) {
+    kinetic_energy += 0.5 * phase.m[i] * phase.v[i].squaredNorm();
+    max_speed = std::max(max_speed, phase.v[i].norm());
+  }
+  return *this;
+}
+
 std::vector<std::string> Scene::restart_free_parameters() const {
   return {"Output/particle_interval",   "Output/timeseries_interval",
           "Output/particles",           "Output/plots",
@@ -46,10 +54,10 @@ sph::TimeStepChoice Scene::step() {
   return choice;
 }
 
-void ParticleScene::declare_common(ParameterVisitor& v) {
+void ParticleScene::declare_common(ParameterVisitor& v, const std::string& end_time_doc) {
   {
     Section s(v, "Time");
-    time_.declare(v);
+    time_.declare(v, end_time_doc);
   }
   {
     Section s(v, "Kernel");

@@ -93,6 +93,15 @@ std::vector<std::string> scene_types();
 /// Creates a scene by type; throws InputError for an unknown type.
 std::unique_ptr<Scene> make_scene(const std::string& type);
 
+/// The kinetic energy sum m |v|^2 / 2 [J/m] and the largest speed |v| [m/s] of particle phases,
+/// for a scene's time series: `Motion().add(soil).add(water)`.
+struct Motion {
+  double kinetic_energy = 0;
+  double max_speed = 0;
+  /// Adds the particles of `phase` (integer-level velocities), in index order.
+  Motion& add(const sph::ParticleArrays<2>& phase);
+};
+
 /// The parameters every particle scene has (sections Time, Kernel, Output, Gravity) and the
 /// particle system they build; scenes derive from it.
 class ParticleScene : public Scene {
@@ -106,8 +115,9 @@ public:
   std::vector<std::string> restart_free_parameters() const override;
 
 protected:
-  /// Declares Time, Kernel and Output (a scene calls it from declare()).
-  void declare_common(ParameterVisitor& v);
+  /// Declares Time, Kernel and Output (a scene calls it from declare()).  A scene whose
+  /// end_time() does not use Time/end_time says so in `end_time_doc`, the entry's documentation.
+  void declare_common(ParameterVisitor& v, const std::string& end_time_doc = "");
   /// Creates the particle system with spacing dx, the value of the parameter `dx_parameter`
   /// ("Caisson/dx").
   void make_system(double dx, const std::string& dx_parameter);

@@ -4,6 +4,22 @@
 
 namespace caisson::app {
 
+void declare_saturated(ParameterVisitor& v, sph::SoilParameters& soil, sph::WaterParameters& water,
+                       sph::MixtureParameters& mixture) {
+  {
+    Section s(v, "Soil");
+    soil.declare(v);
+  }
+  {
+    Section s(v, "Water");
+    water.declare(v);
+  }
+  {
+    Section s(v, "Mixture");
+    mixture.declare(v);
+  }
+}
+
 void check_saturated_soil(const sph::SoilParameters& soil, const sph::MixtureParameters& mixture) {
   if (!(soil.porosity > 0))
     throw_out_of_range("Soil/porosity", soil.porosity, Range::open(0, 1), "-",

@@ -17,6 +17,10 @@ namespace caisson::app {
 /// porosity of the whole soil from the first step).
 void check_saturated_soil(const sph::SoilParameters& soil, const sph::MixtureParameters& mixture);
 
+/// Declares the sections Soil, Water and Mixture (in this order) of a saturated-soil scene.
+void declare_saturated(ParameterVisitor& v, sph::SoilParameters& soil, sph::WaterParameters& water,
+                       sph::MixtureParameters& mixture);
+
 /// Adds soil particles at `points` and a water particle at each of them (densities and masses
 /// of the water are set by initialise_saturated).
 void add_saturated_soil(sph::ParticleSystem<2>& sys, const std::vector<sph::Vec<2>>& points,

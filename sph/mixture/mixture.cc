@@ -42,14 +42,14 @@ void MixtureParameters::declare(ParameterVisitor& v) {
            {{"block", DragPreconditioner::block}, {"jacobi", DragPreconditioner::jacobi}},
            "Preconditioner of the cg drag solve: block (block Jacobi over cells of "
            "drag_block_size particle spacings, both phases together, each block factorised "
-           "exactly; ~10 times fewer iterations) or jacobi (the diagonal)");
+           "exactly; far fewer iterations, docs/performance.md) or jacobi (the diagonal)");
   v.real("drag_block_size", drag_block_size, "particle spacings", Range::closed(0.5, 4.0),
          "Edge of the block preconditioner's cells (2: 2 x 2 cells of both phases in 2D)");
   v.real("drag_block_overlap", drag_block_overlap, "particle spacings", Range::closed(0.0, 2.0),
          "Overlap of the block preconditioner's cells: every unknown joins each cell whose box "
          "grown by this much on every side holds it (additive Schwarz); 0 = disjoint blocks "
-         "(block Jacobi).  1 cuts the iterations ~10x at k = 1e-9 m/s after excavation, at ~3x "
-         "the cost per iteration");
+         "(block Jacobi).  An overlap pays for very small k (1e-9 m/s, after excavation), not at "
+         "the default k; iteration counts and costs: docs/performance.md");
   v.integer("max_iterations", max_iterations, Range::closed(1, 1e6),
             "Largest number of iterations of the implicit drag solve");
   v.real("min_water_completeness", min_water_completeness, "-", Range::closed(0.0, 1.0),
@@ -65,19 +65,7 @@ void MixtureParameters::declare(ParameterVisitor& v) {
 }
 
 void MixtureParameters::check() const {
-  if (!Range::positive().contains(hydraulic_conductivity))
-    throw_out_of_range("Mixture/hydraulic_conductivity", hydraulic_conductivity, Range::positive(),
-                       "m/s");
-  if (!Range::open(0.0, 1.0).contains(min_porosity))
-    throw_out_of_range("Mixture/min_porosity", min_porosity, Range::open(0.0, 1.0), "-");
-  if (!Range::open(0.0, 1e-2).contains(solver_tolerance))
-    throw_out_of_range("Mixture/solver_tolerance", solver_tolerance, Range::open(0.0, 1e-2), "-");
-  if (!Range::closed(0.5, 4.0).contains(drag_block_size))
-    throw_out_of_range("Mixture/drag_block_size", drag_block_size, Range::closed(0.5, 4.0),
-                       "particle spacings");
-  if (!Range::closed(0.0, 2.0).contains(drag_block_overlap))
-    throw_out_of_range("Mixture/drag_block_overlap", drag_block_overlap, Range::closed(0.0, 2.0),
-                       "particle spacings");
+  check_ranges(*this, "Mixture");
 }
 
 template <int dim>
@@ -136,8 +124,7 @@ template <int dim>
 void MixtureModel<dim>::compute_pore_pressure(
     SoilPhase<dim>& soil, const WaterPhase<dim>& water, const WallPhase<dim>* walls,
     const CellGrid<dim>& grid, const CellList<dim>& water_cells, const CellList<dim>& soil_cells,
-    const CellList<dim>* /*wall_cells*/, const WendlandC2<dim>& kernel,
-    const WaterModel<dim>& water_model) {
+    const WendlandC2<dim>& kernel, const WaterModel<dim>& water_model) {
   const std::size_t ns = soil.size();
   const long nsl = static_cast<long>(ns);
   soil.resize_fields(true);
@@ -259,8 +246,7 @@ void MixtureModel<dim>::add_wall_drag_rows(const SoilPhase<dim>& soil, const Wat
 }
 
 template <int dim>
-void MixtureModel<dim>::add_interaction(SoilPhase<dim>& soil, WaterPhase<dim>& water,
-                                        const WallPhase<dim>* /*walls*/) const {
+void MixtureModel<dim>::add_interaction(SoilPhase<dim>& soil, WaterPhase<dim>& water) const {
   const std::size_t ns = soil.size(), nw = water.size();
   const long nsl = static_cast<long>(ns);
   const double inv_rho_s = 1.0 / grain_density_;
@@ -286,8 +272,7 @@ void MixtureModel<dim>::add_interaction(SoilPhase<dim>& soil, WaterPhase<dim>& w
 }
 
 template <int dim>
-void MixtureModel<dim>::solve_drag(SoilPhase<dim>& soil, WaterPhase<dim>& water,
-                                   const WallPhase<dim>* /*walls*/, double kick) {
+void MixtureModel<dim>::solve_drag(SoilPhase<dim>& soil, WaterPhase<dim>& water, double kick) {
   if (params_.drag != DragIntegration::implicit || kick <= 0)
     return;
   const std::size_t ns = soil.size(), nw = water.size(), n = ns + nw;
