@@ -50,6 +50,10 @@ def compare_h5(a_path, b_path):
         if not same:
             diffs.append("dataset %s differs" % n)
     for k in a.attrs:
+        # the file's checksum covers the wall clock's dataset too: the datasets are compared
+        # one by one above, and each one's own checksum is checked on opening
+        if k == "checksum":
+            continue
         if a.attrs[k] != b.attrs.get(k):
             diffs.append("attribute %s: %r vs %r" % (k, a.attrs[k], b.attrs.get(k)))
     return len(names), diffs
