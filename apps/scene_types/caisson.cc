@@ -56,14 +56,12 @@ using namespace caisson_scene;
 /// top, or more than kOutMargin dx beyond the side walls or the bottom, is out of the model.
 constexpr double kWallFreeboard = 0.25;
 constexpr double kOutMargin = 0.5;
-/// A soil contact point within kFaceTolerance dx of the outer face (above the tip) or of the
-/// inner face (above the bevel) acts on that face; every other one on the blade (classify()).
-constexpr double kFaceTolerance = 0.25;
 /// Depths closer than this count as reached (report depths, excavation levels) [m].
 constexpr double kDepthTolerance = 1e-9;
-/// The layout version of the scene's restart state (save_state()).  Version 2 stores every
-/// value under its own name; checkpoints of version 1 (values in a fixed order) are refused.
-constexpr double kStateVersion = 2;
+/// The layout version of the scene's restart state (save_state()).  Version 2 stored every value
+/// under its own name; version 3 adds the water level and the bevel-normal EPWP profile.  Other
+/// versions (version 1: values in a fixed order) are refused.
+constexpr double kStateVersion = 3;
 
 class CaissonScene : public ParticleScene {
 public:
@@ -75,6 +73,15 @@ public:
     output_.particle_interval = 3.0;
     output_.timeseries_interval = 0.1;
     output_.checkpoint_interval = 6.0; // every 6 m of sinking at 1 m/s (--restart)
+    // The caisson's numerics (issue 13; docs/caisson.md, "Spurious pore pressure"): h = 1.41 dx,
+    // where the square lattice's zero-energy modes have a positive stiffness (at 1.3 they grew
+    // under the 1 MPa background pressure of the 108 m domain), and the hydrostatic split of the
+    // water's pressure term.
+    kernel_.smoothing_ratio = 1.41;
+    water_.hydrostatic_split = true;
+    // and the renormalised continuity next to the structure instead of eq 23, which drains
+    // the pore pressure there (tests/coupling/test_pore_pressure_wall.cc)
+    contact_.near_structure_density = sph::NearStructureDensity::corrected_continuity;
   }
 
   std::string type() const override { return "caisson"; }
@@ -154,6 +161,7 @@ public:
         next_excavation_ += excavation_step_;
     }
     remove_out_particles();
+    update_water_level();
     const auto choice = coupling::coupled_step(*system_, *structure_object_, end_time());
     accumulate(choice.dt);
     return choice;
@@ -183,7 +191,9 @@ public:
             "excavation_momentum_error",
             "out_water_particles",
             "out_soil_particles",
-            "drag_iterations"};
+            "drag_iterations",
+            "water_level",
+            "epwp_abs_max"};
   }
 
   std::vector<double> values() override {
@@ -203,7 +213,9 @@ public:
                                excavation_.momentum_error,
                                static_cast<double>(out_water_.count),
                                static_cast<double>(out_soil_.count),
-                               static_cast<double>(system_->mixture->report().iterations)};
+                               static_cast<double>(system_->mixture->report().iterations),
+                               system_->water_model->reference_level(),
+                               std::abs(field_epwp_now_)};
     if (a.time > 0) {
       resistance_rows_.push_back({depth(), a.outer_friction / t, a.inner_friction / t, a.blade / t,
                                   total, a.epwp_time > 0 ? a.epwp_blade / a.epwp_time : NAN});
@@ -233,6 +245,11 @@ public:
     summary["removed_soil_mass"] = excavation_.removed_mass;
     summary["excavation_momentum_error"] = excavation_.momentum_error;
     summary["total_resistance_final"] = last_total_;
+    // the largest |EPWP| of any water particle at any step: the spurious-pressure check
+    summary["epwp_field_extreme"]["value"] = field_epwp_extreme_[0];
+    summary["epwp_field_extreme"]["time"] = field_epwp_extreme_[1];
+    summary["epwp_field_extreme"]["x"] = field_epwp_extreme_[2];
+    summary["epwp_field_extreme"]["y"] = field_epwp_extreme_[3];
     summary["out_water_particles"] = static_cast<double>(out_water_.count);
     summary["out_soil_particles"] = static_cast<double>(out_soil_.count);
     summary["out_water_mass_fraction"] = out_water_.mass / out_water_.initial_mass;
@@ -285,17 +302,28 @@ private:
     remove_out(*system_->water, out_water_, "water");
     remove_out(*system_->soil, out_soil_, "soil");
   }
+  /// The free water level in Caisson/water_level_band as it is now (sph::free_water_level, the
+  /// tank floor y = 0 as the bottom), the water model's hydrostatic reference from this step on.
+  void update_water_level() {
+    system_->water_model->set_reference_level(
+        sph::free_water_level(*system_->water, level_band()[0], level_band()[1], dx_, 0.0));
+  }
+  /// Caisson/water_level_band, or when it is empty the default: from a fifth of the way from
+  /// the outer face to the far wall, to 4 dx short of the far wall.
+  std::array<double, 2> level_band() const {
+    if (water_level_band_.size() == 2)
+      return {water_level_band_[0], water_level_band_[1]};
+    const double x_outer = structure_.geometry.x_outer;
+    return {x_outer + 0.2 * (soil_width_ - x_outer), soil_width_ - 4 * dx_};
+  }
 
   enum class Face { outer, inner, blade };
-  Face classify(double px, double py) const {
-    const auto& g = structure_.geometry;
-    const double xl = px - tip_x() + g.x_outer, yl = py - tip_y();
-    const double tol = kFaceTolerance * dx_;
-    if (std::abs(xl - g.x_outer) < tol && yl > tol)
-      return Face::outer;
-    if (std::abs(xl - g.x_inner()) < tol && yl > g.bevel_height() - tol)
-      return Face::inner;
-    return Face::blade;
+  /// The face of a contact from the boundary id of its surface segment (the wall outline's ids,
+  /// coupling::caisson_wall_outline: 0 outer face, 1 inner face, 2 bevel, 3 tip flat).
+  Face classify(int segment) const {
+    const auto& surface = structure_object_->surface();
+    const int id = surface.segment_boundary_id.at(static_cast<std::size_t>(segment));
+    return id == 0 ? Face::outer : id == 1 ? Face::inner : Face::blade;
   }
 
   /// The vertical contact forces of the last step by face; in the averaging window also adds
@@ -305,6 +333,15 @@ private:
   void accumulate(double dt);
   /// Mean EPWP of the water particles in the box below the blade (and their largest value).
   double epwp_under_blade(double* max_value) const;
+  /// The points of the bevel-normal profile: distance d = spacing, 2 spacing, ... up to
+  /// Caisson/epwp_normal_length from the bevel's midpoint along its outward normal, and their
+  /// world position (d, x, y).
+  std::vector<std::array<double, 3>> bevel_normal_points() const;
+  /// The EPWP at those points now (Shepard interpolation of the water's EPWP over the visible
+  /// water particles; NaN where the kernel sum is below half a full support's).
+  std::vector<double> epwp_along_bevel_normal() const;
+  /// Updates field_epwp_now_ and field_epwp_extreme_ from the water's EPWP of this step.
+  void track_field_epwp();
   void write_report(double target);
   /// summary["paper"] and the relative distances from the paper's EPWP figures.
   void add_paper_comparison(Json& summary) const;
@@ -314,7 +351,9 @@ private:
          excavation_clearance_ = 0.0;
   bool excavate_ = true;
   std::vector<double> report_depths_ = {7.0, 27.0, 36.0};
+  std::vector<double> water_level_band_; // empty: level_band()'s default
   double window_ = 1.0, band_ = 3.0, epwp_box_height_ = 4.8, max_out_fraction_ = 0.01;
+  double epwp_normal_length_ = 12.0, epwp_normal_spacing_ = 0.5;
   sph::SoilParameters soil_;
   sph::WaterParameters water_;
   sph::MixtureParameters mixture_;
@@ -331,6 +370,10 @@ private:
   std::size_t next_report_ = 0;
   OutParticles out_water_, out_soil_;
   double next_excavation_ = 0, last_total_ = NAN;
+  /// The EPWP of largest magnitude of the water now, and over the run (value [Pa], time [s],
+  /// position [m]).
+  double field_epwp_now_ = 0;
+  std::vector<double> field_epwp_extreme_ = {0.0, 0.0, NAN, NAN};
   sph::ExcavationTotals excavation_;
   ForceAverages row_, window_sum_;
   std::vector<double> bins_; ///< sidewall: sum of the outer face's horizontal force dt per dx
@@ -367,9 +410,21 @@ void CaissonScene::declare_caisson(ParameterVisitor& v) {
          "of a noisy quantity)");
   v.real("epwp_box_height", epwp_box_height_, "m", Range::positive(),
          "Height of the box below the blade over which the EPWP is averaged");
+  v.real("epwp_normal_length", epwp_normal_length_, "m", Range::positive(),
+         "Length of the EPWP profile along the bevel's outward normal from its midpoint (the "
+         "paper's elliptic zone, Figure 5); its peak is reports.dXm.epwp_normal_peak");
+  v.real("epwp_normal_spacing", epwp_normal_spacing_, "m", Range::positive(),
+         "Spacing of the points of that profile (a fixed physical spacing at every dx)");
   v.real("max_out_fraction", max_out_fraction_, "-", Range::closed(0.0, 1.0),
          "Largest fraction of a phase's mass that may be thrown out of the model (removed "
          "and counted) before the run stops");
+  v.reals("water_level_band", water_level_band_, "m", Range::non_negative(),
+          "x range 'from, to' outside the caisson over which the free water level is measured "
+          "every step (the area the water fills per unit width, sph::free_water_level); the "
+          "hydrostatic state of the excess pore pressure (and of Water/hydrostatic_split) is "
+          "referred to that level as it is now, not to the initial soil surface.  Empty: from "
+          "x_outer + (soil_width - x_outer) / 5 to soil_width - 4 dx (63.4-134.4 m in "
+          "caisson.prm)");
 }
 
 void CaissonScene::check_block() const {
@@ -400,6 +455,13 @@ void CaissonScene::check_block() const {
     throw_out_of_range("Structure/Motion/tip_position (y)", tip[1],
                        Range::closed(soil_depth_, soil_depth_ + 0.5 * g.height), "m",
                        "the blade starts at or above the soil surface");
+  const auto band = level_band();
+  if ((water_level_band_.size() != 2 && !water_level_band_.empty()) || !(band[0] < band[1]) ||
+      band[0] < g.x_outer + 2 * dx_ || band[1] > soil_width_ - dx_)
+    throw InputError("Parameter 'Caisson/water_level_band' = '" + format_reals(water_level_band_) +
+                     "' must be 'from, to' with " + format_real(g.x_outer + 2 * dx_) +
+                     " <= from < to <= " + format_real(soil_width_ - dx_) +
+                     " m (outside the caisson, 2 dx clear of it, inside the soil block).");
   if (structure_.motion.mode != coupling::FrameMotionParameters::Mode::prescribed)
     throw InputError("Parameter 'Structure/Motion/mode' = 'free': the caisson scene sinks by a "
                      "prescribed velocity schedule (allowed: prescribed).");
@@ -493,7 +555,7 @@ FaceForces CaissonScene::face_forces(double dt, bool in_window) {
       sum.water += fy;
       continue;
     }
-    switch (classify(pts[2 * k], pts[2 * k + 1])) {
+    switch (classify(contacts.segments[k])) {
     case Face::outer: {
       sum.outer += fy;
       if (in_window) {
@@ -524,12 +586,68 @@ void CaissonScene::accumulate(double dt) {
     bins_.assign(static_cast<std::size_t>(std::ceil(soil_depth_ / dx_)) + 1, 0.0);
   const FaceForces forces = face_forces(dt, in_window);
   const double epwp = epwp_under_blade(nullptr);
+  track_field_epwp();
   row_.add(forces, epwp, dt);
-  if (in_window)
+  if (in_window) {
     window_sum_.add(forces, epwp, dt);
+    window_sum_.add_profile(epwp_along_bevel_normal(), dt);
+  }
   while (next_report_ < report_depths_.size() &&
          depth() >= report_depths_[next_report_] - kDepthTolerance)
     write_report(report_depths_[next_report_++]);
+}
+
+void CaissonScene::track_field_epwp() {
+  const auto& w = *system_->water;
+  std::size_t arg = w.size();
+  double largest = 0;
+  for (std::size_t a = 0; a < w.size(); ++a)
+    if (std::abs(w.epwp[a]) > largest) {
+      largest = std::abs(w.epwp[a]);
+      arg = a;
+    }
+  field_epwp_now_ = arg < w.size() ? w.epwp[arg] : 0.0;
+  if (arg < w.size() && largest > std::abs(field_epwp_extreme_[0]))
+    field_epwp_extreme_ = {w.epwp[arg], system_->time(), w.x[arg][0], w.x[arg][1]};
+}
+
+std::vector<std::array<double, 3>> CaissonScene::bevel_normal_points() const {
+  // The bevel from the tip flat's inner end to the inner face (structure frame, tip at y = 0),
+  // its outward normal (away from the wall: down and into the well) and midpoint, in the world.
+  const auto& g = structure_.geometry;
+  const double ax = g.x_outer - g.tip_width, ay = 0.0, bx = g.x_inner(), by = g.bevel_height();
+  const double len = std::hypot(bx - ax, by - ay);
+  const double nx = -(by - ay) / len, ny = (bx - ax) / len; // the left normal of A -> B
+  const double mx = 0.5 * (ax + bx) - g.x_outer + tip_x(), my = 0.5 * (ay + by) + tip_y();
+  std::vector<std::array<double, 3>> points;
+  for (double d = epwp_normal_spacing_; d <= epwp_normal_length_ + 1e-9; d += epwp_normal_spacing_)
+    points.push_back({d, mx + d * nx, my + d * ny});
+  return points;
+}
+
+std::vector<double> CaissonScene::epwp_along_bevel_normal() const {
+  // Shepard interpolation of the water's EPWP at each point, over the water particles the
+  // structure does not hide from it; NaN where the point has too little water around.
+  const auto& sys = *system_;
+  const auto& w = *sys.water;
+  const auto& occluder = sys.contact->occluder();
+  const auto& kernel = sys.kernel();
+  std::vector<double> profile;
+  for (const auto& p : bevel_normal_points()) {
+    const sph::Vec<2> x(p[1], p[2]);
+    double num = 0, den = 0;
+    sph::for_each_neighbour(sys.grid(), sys.water_cells(), x, kernel.support2(),
+                            [&](int ja, const sph::Vec<2>& xa, double r2) {
+                              const auto a = static_cast<std::size_t>(ja);
+                              if (occluder.blocked(x, sph::Vec<2>(x - xa)))
+                                return;
+                              const double wv = w.m[a] / w.rho[a] * kernel.w(std::sqrt(r2));
+                              num += wv * w.epwp[a];
+                              den += wv;
+                            });
+    profile.push_back(den > 0.5 ? num / den : NAN); // sum V W is ~1 in a full support
+  }
+  return profile;
 }
 
 double CaissonScene::epwp_under_blade(double* max_value) const {
@@ -578,11 +696,30 @@ void CaissonScene::write_report(double target) {
   }
   system_->refresh_output_fields();
   const auto& w = *system_->water;
+  const auto& model = *system_->water_model;
+  r.water_level = model.reference_level();
   for (std::size_t k = 0; k < w.size(); ++k) {
     r.x.push_back(w.x[k][0]);
     r.y.push_back(w.x[k][1]);
     r.pwp.push_back(w.p[k]);
     r.epwp.push_back(w.epwp[k]);
+    r.p_hydrostatic.push_back(model.hydrostatic_pressure(w.x[k]));
+  }
+  // the bevel-normal profile averaged over the window, at the points of the report's position
+  const auto points = bevel_normal_points();
+  r.normal_peak = NAN;
+  r.normal_peak_distance = NAN;
+  for (std::size_t k = 0; k < points.size(); ++k) {
+    const bool sampled = k < a.normal_time.size() && a.normal_time[k] > 0;
+    const double e = sampled ? a.normal_epwp[k] / a.normal_time[k] : NAN;
+    r.normal_distance.push_back(points[k][0]);
+    r.normal_x.push_back(points[k][1]);
+    r.normal_y.push_back(points[k][2]);
+    r.normal_epwp.push_back(e);
+    if (std::isfinite(e) && !(e <= r.normal_peak)) {
+      r.normal_peak = e;
+      r.normal_peak_distance = points[k][0];
+    }
   }
   const std::vector<double>& outline = structure_object_->surface().vertices;
   for (std::size_t k = 0; 2 * k + 1 < outline.size(); ++k) {
@@ -625,6 +762,8 @@ void CaissonScene::save_state(StateArchive& a) const {
   a.put("scene.removed_mass", excavation_.removed_mass);
   a.put("scene.momentum_error", excavation_.momentum_error);
   a.put("scene.last_total", last_total_);
+  a.put("scene.field_epwp_now", field_epwp_now_);
+  a.put("scene.field_epwp_extreme", field_epwp_extreme_);
   row_.save(a, "scene.row.");
   window_sum_.save(a, "scene.window_sum.");
   a.put("scene.bins", bins_);
@@ -638,11 +777,12 @@ void CaissonScene::save_state(StateArchive& a) const {
 void CaissonScene::load_state(const StateArchive& a) {
   if (!a.has("scene.state_version") || a.real("scene.state_version") != kStateVersion)
     throw InputError(
-        "Restart: the checkpoint holds the caisson scene's state in an older layout (values "
-        "in a fixed order); this program reads layout " +
-        format_real(kStateVersion) +
-        " (every value by name).  Continue it with the program that wrote it, or start the "
-        "run again.");
+        "Restart: the checkpoint holds the caisson scene's state in layout " +
+        (a.has("scene.state_version") ? format_real(a.real("scene.state_version"))
+                                      : std::string("1 (values in a fixed order)")) +
+        "; this program reads layout " + format_real(kStateVersion) +
+        " (3: with the water level and the bevel-normal EPWP).  Continue it with the program "
+        "that wrote it, or start the run again.");
   next_report_ = a.size_count("scene.next_report");
   initial_soil_ = a.size_count("scene.initial_soil");
   out_water_.count = a.size_count("scene.out_water");
@@ -654,6 +794,8 @@ void CaissonScene::load_state(const StateArchive& a) {
   excavation_.removed_mass = a.real("scene.removed_mass");
   excavation_.momentum_error = a.real("scene.momentum_error");
   last_total_ = a.real("scene.last_total");
+  field_epwp_now_ = a.real("scene.field_epwp_now");
+  field_epwp_extreme_ = a.array("scene.field_epwp_extreme");
   row_.load(a, "scene.row.");
   window_sum_.load(a, "scene.window_sum.");
   bins_ = a.array("scene.bins");

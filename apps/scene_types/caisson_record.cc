@@ -24,13 +24,26 @@ void ForceAverages::add(const FaceForces& f, double epwp, double dt) {
   }
 }
 
+void ForceAverages::add_profile(const std::vector<double>& profile, double dt) {
+  normal_epwp.resize(profile.size(), 0.0);
+  normal_time.resize(profile.size(), 0.0);
+  for (std::size_t k = 0; k < profile.size(); ++k)
+    if (std::isfinite(profile[k])) {
+      normal_epwp[k] += profile[k] * dt;
+      normal_time[k] += dt;
+    }
+}
+
 void ForceAverages::save(StateArchive& a, const std::string& prefix) const {
   ForceAverages copy = *this; // for_each hands out references
   copy.for_each([&](const char* name, double& v) { a.put(prefix + name, v); });
+  copy.for_each_profile(
+      [&](const char* name, std::vector<double>& v) { a.put(prefix + name, std::move(v)); });
 }
 
 void ForceAverages::load(const StateArchive& a, const std::string& prefix) {
   for_each([&](const char* name, double& v) { v = a.real(prefix + name); });
+  for_each_profile([&](const char* name, std::vector<double>& v) { v = a.array(prefix + name); });
 }
 
 void Report::save(StateArchive& a, const std::string& prefix) const {
@@ -142,10 +155,16 @@ void write_report_files(const std::string& out_dir, const Report& rep) {
       o << format_real(rep.outline_x[k]) << "," << format_real(rep.outline_y[k]) << "\n";
   }
   std::ofstream g(out_dir + "/pore_pressure_" + tag + ".csv");
-  g << "x,y,pwp,epwp\n";
+  // epwp = pwp - p_hydrostatic, the hydrostatic pressure below the water level of the report
+  g << "x,y,pwp,epwp,p_hydrostatic\n";
   for (std::size_t k = 0; k < rep.x.size(); ++k)
     g << format_real(rep.x[k]) << "," << format_real(rep.y[k]) << "," << format_real(rep.pwp[k])
-      << "," << format_real(rep.epwp[k]) << "\n";
+      << "," << format_real(rep.epwp[k]) << "," << format_real(rep.p_hydrostatic[k]) << "\n";
+  std::ofstream n(out_dir + "/epwp_normal_" + tag + ".csv");
+  n << "distance,x,y,epwp\n";
+  for (std::size_t k = 0; k < rep.normal_distance.size(); ++k)
+    n << format_real(rep.normal_distance[k]) << "," << format_real(rep.normal_x[k]) << ","
+      << format_real(rep.normal_y[k]) << "," << format_real(rep.normal_epwp[k]) << "\n";
 }
 
 void add_report_summary(Json& r, const Report& rep, const std::vector<ResistanceRow>& rows,
@@ -153,6 +172,9 @@ void add_report_summary(Json& r, const Report& rep, const std::vector<Resistance
   r["blade_depth"] = rep.actual_depth;
   r["epwp_blade"] = rep.epwp_blade;
   r["epwp_blade_max"] = rep.epwp_max;
+  r["epwp_normal_peak"] = rep.normal_peak;
+  r["epwp_normal_peak_distance"] = rep.normal_peak_distance;
+  r["water_level"] = rep.water_level;
   r["peak_sidewall_pressure"] = rep.peak_pressure;
   r["peak_sidewall_depth"] = rep.peak_depth;
   r["total_resistance"] = rep.total;

@@ -32,10 +32,15 @@ struct ForceAverages {
   double epwp_blade = 0;     ///< sum of the EPWP under the blade dt, over the steps with water
                              ///< in the box below the blade
   double epwp_time = 0;      ///< summed dt of those steps [s]
+  /// the EPWP profile along the bevel normal (BevelNormal) summed with dt, per sample point, and
+  /// the summed dt of each point's samples (a point with no water around is left out)
+  std::vector<double> normal_epwp, normal_time;
 
   void clear() { *this = ForceAverages(); }
   /// Adds one step of length dt (an EPWP that is not finite, no water in the box, is left out).
   void add(const FaceForces& f, double epwp, double dt);
+  /// Adds one step of the bevel-normal profile (NaN entries are left out).
+  void add_profile(const std::vector<double>& profile, double dt);
   /// Calls f(name, value) for every sum (the restart keys).
   template <class F>
   void for_each(F&& f) {
@@ -46,6 +51,11 @@ struct ForceAverages {
     f("water_vertical", water_vertical);
     f("epwp_blade", epwp_blade);
     f("epwp_time", epwp_time);
+  }
+  template <class F>
+  void for_each_profile(F&& f) {
+    f("normal_epwp", normal_epwp);
+    f("normal_time", normal_time);
   }
   void save(StateArchive& a, const std::string& prefix) const;
   void load(const StateArchive& a, const std::string& prefix);
@@ -66,15 +76,21 @@ inline const std::array<const char*, 6> kSectionColumns = {
 
 /// The state at one report depth.
 struct Report {
-  double depth = 0;         ///< the report depth asked for [m]
-  double actual_depth = 0;  ///< the blade depth when it was written [m]
-  double epwp_blade = 0;    ///< mean EPWP under the blade over the averaging window [Pa]
-  double epwp_max = 0;      ///< largest EPWP in the box under the blade at the report [Pa]
-  double peak_pressure = 0; ///< largest sidewall effective pressure [Pa]
-  double peak_depth = 0;    ///< its depth [m]
+  double depth = 0;                ///< the report depth asked for [m]
+  double actual_depth = 0;         ///< the blade depth when it was written [m]
+  double epwp_blade = 0;           ///< mean EPWP under the blade over the averaging window [Pa]
+  double epwp_max = 0;             ///< largest EPWP in the box under the blade at the report [Pa]
+  double peak_pressure = 0;        ///< largest sidewall effective pressure [Pa]
+  double peak_depth = 0;           ///< its depth [m]
+  double water_level = 0;          ///< the free water level the EPWP is referred to [m]
+  double normal_peak = 0;          ///< largest EPWP of the bevel-normal profile [Pa]
+  double normal_peak_distance = 0; ///< its distance from the bevel's midpoint [m]
   double total = 0, outer = 0, inner = 0, blade = 0;     ///< resistances over the window [N/m]
   std::vector<double> bin_depth, pressure, k0_reference; ///< sidewall pressure profile
-  std::vector<double> x, y, pwp, epwp;                   ///< every water particle
+  std::vector<double> x, y, pwp, epwp, p_hydrostatic;    ///< every water particle
+  /// the time-averaged EPWP along the bevel normal: distance from the bevel's midpoint, world
+  /// position, EPWP [m, m, m, Pa]
+  std::vector<double> normal_distance, normal_x, normal_y, normal_epwp;
   std::vector<std::pair<std::string, double>> structure_figures; ///< Structure::figures()
   std::vector<SectionRow> sections; ///< FE: wall section resultants (rigid: none)
   /// The caisson's outline at the report (Structure::surface(): the vertices of the open chain
@@ -90,6 +106,9 @@ struct Report {
     f("epwp_max", epwp_max);
     f("peak_pressure", peak_pressure);
     f("peak_depth", peak_depth);
+    f("water_level", water_level);
+    f("normal_peak", normal_peak);
+    f("normal_peak_distance", normal_peak_distance);
     f("total", total);
     f("outer", outer);
     f("inner", inner);
@@ -104,6 +123,11 @@ struct Report {
     f("y", y);
     f("pwp", pwp);
     f("epwp", epwp);
+    f("p_hydrostatic", p_hydrostatic);
+    f("normal_distance", normal_distance);
+    f("normal_x", normal_x);
+    f("normal_y", normal_y);
+    f("normal_epwp", normal_epwp);
   }
   void save(StateArchive& a, const std::string& prefix) const;
   void load(const StateArchive& a, const std::string& prefix);

@@ -64,7 +64,10 @@ void extrapolate_water_to_walls(WallPhase<dim>& walls, const WaterPhase<dim>& wa
     walls.p[w] = p;
     walls.rho[w] = rho_i;
     walls.m[w] = rho_i * walls.volume[w];
-    walls.p_rho2[w] = p / (rho_i * rho_i);
+    // the pair sum's pressure (WaterParameters::hydrostatic_split: the excess over p_h)
+    const double p_pair =
+        model.parameters().hydrostatic_split ? p - model.hydrostatic_pressure(walls.x[w]) : p;
+    walls.p_rho2[w] = p_pair / (rho_i * rho_i);
     walls.c[w] = eos.sound_speed(rho_i);
     walls.v_visc[w] = walls.slip[w] == static_cast<char>(WallSlip::no_slip)
                           ? Vec<dim>(2.0 * walls.v_wall[w] - v_tilde)

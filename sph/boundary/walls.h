@@ -56,7 +56,7 @@ struct WallPhase {
   std::vector<double> p;        ///< pressure [Pa]
   std::vector<double> rho;      ///< (intrinsic) density [kg/m^3]
   std::vector<double> m;        ///< (intrinsic) mass rho * volume [kg]
-  std::vector<double> p_rho2;   ///< p / rho^2
+  std::vector<double> p_rho2;   ///< p / rho^2 of the pair sum (p - p_h with the split)
   std::vector<double> c;        ///< speed of sound [m/s]
   std::vector<Vec<dim>> v_visc; ///< velocity seen by the viscous terms [m/s]
   // ---- extrapolated from the soil every step (sph/soil/soil.h) ----

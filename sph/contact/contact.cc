@@ -17,8 +17,16 @@ void ContactParameters::declare(ParameterVisitor& v) {
          "Contact distance d0 in units of the particle spacing dx");
   v.flag("truncate_support", truncate_support,
          "Block particle pairs whose line crosses the structure (support-domain truncation)");
-  v.flag("reinitialise_density", reinitialise_density,
-         "Re-initialise the density of particles next to the structure every step (eq 23)");
+  v.choice("near_structure_density", near_structure_density,
+           {{"corrected_continuity", NearStructureDensity::corrected_continuity},
+            {"shepard", NearStructureDensity::shepard},
+            {"none", NearStructureDensity::none}},
+           "Density of the particles whose support the structure truncates: "
+           "corrected_continuity (the continuity equation with the renormalised velocity "
+           "divergence, first-order exact on a one-sided support; the caisson scenes' default), "
+           "shepard (the paper's eq 23 every step: a Shepard average, which diffuses the pore "
+           "pressure next to the wall with a diffusivity ~ h^2/dt; the default of the other "
+           "scenes) or none (the plain continuity sum)");
   v.flag("intrinsic_reinitialisation", intrinsic_reinitialisation,
          "In a mixture, eq 23 averages the pore water's intrinsic density rho/n (true) or its "
          "apparent density rho (false: mixes the porosities next to the excavated well)");

@@ -27,17 +27,30 @@
 
 namespace caisson::sph {
 
+/// How the density of particles next to the structure is kept (ContactParameters).
+enum class NearStructureDensity { corrected_continuity, shepard, none };
+
 /// Parameters of the particle–structure contact (section "Contact").
 struct ContactParameters {
   double residual_penetration = 0.05; ///< varsigma, the fraction of the penetration left [-]
   double soil_friction = 0.472;       ///< xi, Coulomb coefficient soil–structure [-]
   double distance = 0.5;              ///< d0 in units of dx [-]
   bool truncate_support = true;       ///< block particle pairs across the structure
-  bool reinitialise_density = true;   ///< eq 23 for particles next to the structure, every step
-  /// eq 23 on the pore water's intrinsic density (true) or on its apparent density (false)
+  /// The density of the particles next to the structure (within 2h + d0), whose support the
+  /// structure truncates: `corrected_continuity` (the caisson scenes' default) integrates the
+  /// continuity equation
+  /// with the renormalised velocity divergence, drho/dt = -rho L_a sum_b V_b (v_b - v_a) . grad W,
+  /// exact for a linear velocity field on a one-sided support and without the smoothing of a
+  /// Shepard filter; `shepard` (default, the paper's) is eq 23, a Shepard re-initialisation
+  /// every step
+  /// (with the two departures below), which acts as a diffusion of the pore pressure with a
+  /// diffusivity of order h^2/dt next to the wall; `none` keeps the plain continuity sum.
+  NearStructureDensity near_structure_density = NearStructureDensity::shepard;
+  /// shepard: eq 23 on the pore water's intrinsic density (true) or on its apparent density
   bool intrinsic_reinitialisation = true;
-  /// eq 23 on the water's deviation from the hydrostatic density (true) or on the density
-  /// itself (false: the one-sided Shepard average pumps density from the deeper neighbours)
+  /// shepard: eq 23 on the water's deviation from the hydrostatic density (true) or on the
+  /// density itself (false: the one-sided Shepard average pumps density from the deeper
+  /// neighbours)
   bool hydrostatic_reinitialisation = true;
   double step_factor = 0.25; ///< dt <= factor d0 / max |v_surface|
 

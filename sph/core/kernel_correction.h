@@ -15,6 +15,13 @@
 
 namespace caisson::sph {
 
+/// The smallest kernel completeness sum_b V_b W_ab (self included) of a particle next to a
+/// structure for the renormalised continuity equation (Contact/near_structure_density =
+/// corrected_continuity, in the water and the soil models): a particle dx/2 from a flat wall
+/// keeps ~0.7 of its support (h = 1.3-1.41 dx), one in the corner of the wall and a free surface
+/// ~0.35; there M_a is ill-conditioned and the plain continuity sum is kept.
+constexpr double kMinCorrectedSupport = 0.5;
+
 /// Adds sum_b V_b x_ba (x) grad_a W_ab over the particles b of `source` (volumes
 /// `volume[b]`) to m[a] for every query position x[a].
 template <int dim>

@@ -251,6 +251,7 @@ RateStatistics SoilModel<dim>::compute_rates(SoilPhase<dim>& s, const CellGrid<d
     std::fill(s.tensile.begin(), s.tensile.end(), 0);
 
   const Visibility<dim> vis = visibility<dim>(s, s);
+  const bool near = corrected_near_ && s.near.size() == s.size();
   RateStatistics stats;
 #pragma omp parallel
   {
@@ -268,6 +269,7 @@ RateStatistics SoilModel<dim>::compute_rates(SoilPhase<dim>& s, const CellGrid<d
       Vec<dim> acc = Vec<dim>::Zero();
       Mat<dim> grad_v = Mat<dim>::Zero();
       double drho = 0.0;
+      double support = s.volume[i] * kernel.w(0.0); // sum V W, self included
 
       for_each_visible_neighbour(
           grid, soil_cells, xi, i, support2, vis, [&](int jj, const Vec<dim>& xij, double r2) {
@@ -282,6 +284,7 @@ RateStatistics SoilModel<dim>::compute_rates(SoilPhase<dim>& s, const CellGrid<d
             const Vec<dim> vij = vi - s.v[j];
             grad_v -= s.volume[j] * (vij * gi.transpose());
             drho += s.m[j] * vij.dot(gw);
+            support += s.volume[j] * w;
             const double vx = vij.dot(xij);
             double pi_ij = 0.0;
             if (vx < 0.0) {
@@ -311,6 +314,7 @@ RateStatistics SoilModel<dim>::compute_rates(SoilPhase<dim>& s, const CellGrid<d
               const double mb = rhob * wl.volume[b];
               const Vec<dim> vib = vi - wl.soil_v[b];
               grad_v -= wl.volume[b] * (vib * gi.transpose());
+              support += wl.volume[b] * kernel.w(std::sqrt(r2));
               // Only motion towards or away from the wall changes the
               // soil's density: sliding along the wall's dummy lattice would
               // otherwise pump density noise into the particles next to it.
@@ -332,19 +336,14 @@ RateStatistics SoilModel<dim>::compute_rates(SoilPhase<dim>& s, const CellGrid<d
       if (damping > 0)
         acc -= (damping * ci / h) * vi;
       s.a[i] = acc;
-      s.drho[i] = drho;
+      // Next to a structure (a one-sided support): the density rate of the corrected velocity
+      // gradient, drho/dt = -rho tr(grad v) (set_corrected_continuity_near_structure), where at
+      // least kMinCorrectedSupport of the support is there.
+      s.drho[i] =
+          near && s.near[i] && support >= kMinCorrectedSupport ? -rhoi * grad_v.trace() : drho;
       s.grad_v[i] = grad_v;
 
-      const double signal = ci + vi.norm();
-      if (signal > local.max_signal_speed) {
-        local.max_signal_speed = signal;
-        local.max_signal_particle = static_cast<int>(i);
-      }
-      const double an = acc.norm();
-      if (an > local.max_acceleration) {
-        local.max_acceleration = an;
-        local.max_acceleration_particle = static_cast<int>(i);
-      }
+      local.observe(static_cast<int>(i), ci + vi.norm(), acc.norm());
     }
 #pragma omp critical
     stats.merge(local);

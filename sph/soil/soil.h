@@ -178,6 +178,12 @@ public:
   /// the last rate evaluation, and the predicted stress at the next integer level.
   void update_stress(SoilPhase<dim>& s, double dt_prev, double dt) const;
 
+  /// Particles flagged near a structure (ParticleArrays::near) take their density rate from the
+  /// (corrected) velocity gradient, drho/dt = -rho tr(grad v), instead of the plain continuity
+  /// sum: exact for a linear velocity field on the one-sided support next to the structure
+  /// (Contact/near_structure_density = corrected_continuity; ParticleSystem sets it).
+  void set_corrected_continuity_near_structure(bool on) { corrected_near_ = on; }
+
 private:
   void compute_artificial_stress(SoilPhase<dim>& s) const;
 
@@ -186,6 +192,7 @@ private:
   Vec<dim> gravity_;
   double w_dx_ = 1.0; ///< W(dx) for the artificial stress
   double dx_;
+  bool corrected_near_ = false;
 };
 
 } // namespace caisson::sph

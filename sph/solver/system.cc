@@ -44,6 +44,14 @@ void ParticleSystem<dim>::initialise() {
     water_model->set_pore_diffusion_factor(mixture->parameters().pore_water_diffusion);
     mixture->set_particle_spacing(dx_);
   }
+  if (contact) {
+    const bool corrected =
+        contact->parameters().near_structure_density == NearStructureDensity::corrected_continuity;
+    if (water_model)
+      water_model->set_corrected_continuity_near_structure(corrected);
+    if (soil_model)
+      soil_model->set_corrected_continuity_near_structure(corrected);
+  }
   if (water)
     water->resize_fields(porous);
   if (water && !water_model)
@@ -162,7 +170,7 @@ void ParticleSystem<dim>::update_neighbours() {
 template <int dim>
 const SystemRates& ParticleSystem<dim>::compute_rates() {
   const auto t0 = Clock::now();
-  if (contact && contact->parameters().reinitialise_density) {
+  if (contact && contact->parameters().near_structure_density == NearStructureDensity::shepard) {
     if (water) {
       std::function<double(const Vec<dim>&)> hydrostatic;
       if (contact->parameters().hydrostatic_reinitialisation && water_model)

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 
 #include "sph/boundary/walls.h"
 #include "sph/core/kernel_correction.h"
@@ -34,6 +35,11 @@ void WaterParameters::declare(ParameterVisitor& v) {
   v.flag("gradient_correction", gradient_correction,
          "Kernel gradient correction of the pressure term (Bonet & Lok 1999); removes the "
          "2.6% lattice normalisation error of the Wendland kernel at h/dx = 1.3");
+  v.flag("hydrostatic_split", hydrostatic_split,
+         "Split the pressure term: the hydrostatic part (below the reference level) as an exact "
+         "body force, only the excess p - p_h through the SPH pair sum; removes the background "
+         "pressure's lattice instability and the ~1% hydrostatic error of the uncorrected "
+         "gradient (for water with its free surface near the reference level, not a dam break)");
 }
 
 void WaterParameters::check() const {
@@ -83,6 +89,13 @@ WaterModel<dim>::WaterModel(const WaterParameters& params, const Vec<dim>& gravi
 }
 
 template <int dim>
+void WaterModel<dim>::set_reference_level(double level) {
+  if (!std::isfinite(level))
+    throw std::invalid_argument("WaterModel: the reference level must be finite");
+  reference_level_ = level;
+}
+
+template <int dim>
 double WaterModel<dim>::depth(const Vec<dim>& x) const {
   if (g_norm_ == 0.0)
     return 0.0;
@@ -117,7 +130,9 @@ void WaterModel<dim>::update_pressure(WaterPhase<dim>& w) const {
     const double p = eos_.pressure(rho_i);
     w.p[k] = p;
     w.c[k] = eos_.sound_speed(rho_i);
-    w.p_rho2[k] = p / (rho_i * rho_i);
+    // the pair sum's pressure: the excess over the hydrostatic state with the split
+    const double p_pair = params_.hydrostatic_split ? p - hydrostatic_pressure(w.x[k]) : p;
+    w.p_rho2[k] = p_pair / (rho_i * rho_i);
     if (porous) {
       w.rho_i[k] = rho_i;
       w.m_i[k] = w.m[k] / n;
@@ -161,10 +176,7 @@ RateStatistics WaterModel<dim>::compute_rates(WaterPhase<dim>& w, const CellGrid
 
   const bool kgc = params_.gradient_correction;
   const bool antuono = diffusion && params_.density_diffusion == DensityDiffusion::antuono;
-  if (kgc || antuono)
-    compute_gradient_correction(w, grid, water_cells, walls, wall_cells, kernel);
-  if (antuono)
-    compute_density_gradient(w, grid, water_cells, walls, wall_cells, kernel);
+  const bool near = prepare_corrections(w, grid, water_cells, walls, wall_cells, kernel);
   const Mat<dim>* L = w.L.data();
   const Vec<dim>* grad_rho = w.grad_rho.data();
 
@@ -190,7 +202,13 @@ RateStatistics WaterModel<dim>::compute_rates(WaterPhase<dim>& w, const CellGrid
       const Mat<dim> La = kgc ? L[a] : Mat<dim>::Identity();
       Vec<dim> acc = Vec<dim>::Zero();
       Vec<dim> acc_p = Vec<dim>::Zero(); // the pressure terms alone (a mixture's soil uses them)
-      double drho = 0.0;
+      double drho = 0.0;                 // the continuity sum
+      double ddiff = 0.0;                // the density diffusion
+      // next to a structure: -div v = L_a sum_b V_b (v_a - v_b) . grad W (exact for linear v)
+      const bool near_a = near && w.near[a];
+      const Mat<dim> Lc = near_a ? L[a] : Mat<dim>::Identity();
+      double div = 0.0;
+      double support = near_a ? w.volume[a] * kernel.w(0.0) : 0.0; // sum V W, self included
 
       for_each_visible_neighbour(
           grid, water_cells, xa, a, support2, vis, [&](int jb, const Vec<dim>& xab, double r2) {
@@ -204,12 +222,16 @@ RateStatistics WaterModel<dim>::compute_rates(WaterPhase<dim>& w, const CellGrid
             const double mb = mi[b];
             const double rhob = rhoi[b];
             drho += m[b] * vx * f;
+            if (near_a) {
+              div += w.volume[b] * vab.dot(Lc * (f * xab));
+              support += w.volume[b] * kernel.w(std::sqrt(r2));
+            }
             if (diffusion) {
               const double scale = (pore_a || (porous && w.n[b] < 0.999)) ? pore_diffusion_ : 1.0;
               double d = (rha - rho_diff[b]) * r2 * inv_r2e;
               if (antuono) // remove the linear part: Psi . x_ab / 2
                 d -= 0.5 * (grad_rho[a] + grad_rho[b]).dot(xab);
-              drho += scale * ddt_a * (mb / rhob) * d * f;
+              ddiff += scale * ddt_a * (mb / rhob) * d * f;
             }
             double pi = 0.0;
             if (vx < 0.0) {
@@ -235,6 +257,10 @@ RateStatistics WaterModel<dim>::compute_rates(WaterPhase<dim>& w, const CellGrid
                              // continuity with the wall's own velocity; the wall stands for the
                              // mixture next to it, of the particle's own porosity
                              drho += na * mb * (va - wl.v_wall[b]).dot(xab) * f;
+                             if (near_a) {
+                               div += wl.volume[b] * (va - wl.v_wall[b]).dot(Lc * (f * xab));
+                               support += wl.volume[b] * kernel.w(std::sqrt(r2));
+                             }
                              const Vec<dim> vab = va - wl.v_visc[b];
                              const double vx = vab.dot(xab);
                              const double inv_r2e = 1.0 / (r2 + eta2);
@@ -252,27 +278,44 @@ RateStatistics WaterModel<dim>::compute_rates(WaterPhase<dim>& w, const CellGrid
                            });
       }
 
+      // The split's hydrostatic part: -grad p_h / rho~ = -(rho_h / rho~) g below the reference
+      // level (p_h = 0 above it).
+      if (params_.hydrostatic_split && depth(xa) > 0)
+        acc_p -= (hydrostatic_density(xa) / rhoa) * gravity_;
       acc += acc_p + gravity_;
       if (porous)
         w.a_p[a] = acc_p;
       w.a[a] = acc;
-      w.drho[a] = drho;
+      // The renormalised divergence only where the support is at least kMinCorrectedSupport
+      // complete: where the structure and a free surface both cut it, L is ill-conditioned and
+      // the plain sum (which sees no neighbours, so no motion, beyond the free surface) is kept.
+      w.drho[a] = (near_a && support >= kMinCorrectedSupport ? rho[a] * div : drho) + ddiff;
 
-      const double signal = ca + va.norm();
-      if (signal > local.max_signal_speed) {
-        local.max_signal_speed = signal;
-        local.max_signal_particle = static_cast<int>(a);
-      }
-      const double an = acc.norm();
-      if (an > local.max_acceleration) {
-        local.max_acceleration = an;
-        local.max_acceleration_particle = static_cast<int>(a);
-      }
+      local.observe(static_cast<int>(a), ca + va.norm(), acc.norm());
     }
 #pragma omp critical
     stats.merge(local);
   }
   return stats;
+}
+
+template <int dim>
+bool WaterModel<dim>::prepare_corrections(WaterPhase<dim>& w, const CellGrid<dim>& grid,
+                                          const CellList<dim>& water_cells,
+                                          const WallPhase<dim>* walls,
+                                          const CellList<dim>* wall_cells,
+                                          const WendlandC2<dim>& kernel) const {
+  const bool diffusion = params_.density_diffusion != DensityDiffusion::none && params_.delta > 0;
+  const bool antuono = diffusion && params_.density_diffusion == DensityDiffusion::antuono;
+  // Next to a structure: the continuity equation with the renormalised divergence
+  // (set_corrected_continuity_near_structure), which needs L.
+  const bool near = corrected_near_ && w.near.size() == w.size() &&
+                    std::find(w.near.begin(), w.near.end(), 1) != w.near.end();
+  if (params_.gradient_correction || antuono || near)
+    compute_gradient_correction(w, grid, water_cells, walls, wall_cells, kernel);
+  if (antuono)
+    compute_density_gradient(w, grid, water_cells, walls, wall_cells, kernel);
+  return near;
 }
 
 template <int dim>
@@ -353,7 +396,26 @@ void WaterModel<dim>::shepard_filter(WaterPhase<dim>& w, const CellGrid<dim>& gr
   }
 }
 
+template <int dim>
+double free_water_level(const WaterPhase<dim>& w, double lower, double upper, double taper,
+                        double bottom) {
+  if (!(lower < upper) || !(taper >= 0))
+    throw std::invalid_argument("free_water_level: needs lower < upper and taper >= 0");
+  double area = 0.0;
+  for (std::size_t a = 0; a < w.size(); ++a) {
+    const double x = w.x[a][0];
+    const double outside = std::max(lower - x, x - upper);
+    const double weight =
+        outside <= 0 ? 1.0 : (taper > 0 ? std::max(0.0, 1.0 - outside / taper) : 0.0);
+    if (weight > 0)
+      area += weight * w.m[a] / w.rho[a];
+  }
+  return bottom + area / (upper - lower + taper);
+}
+
 template class WaterModel<2>;
 template class WaterModel<3>;
+template double free_water_level(const WaterPhase<2>&, double, double, double, double);
+template double free_water_level(const WaterPhase<3>&, double, double, double, double);
 
 } // namespace caisson::sph

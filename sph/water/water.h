@@ -12,11 +12,11 @@
 ///  Psi_ab = 2 (rho_a - rho_b) x_ab / r^2 - (<grad rho>_a + <grad rho>_b), with the
 ///  renormalised gradient <grad rho>_a = L_a sum_b V_b (rho_b - rho_a) grad_a W_ab, which
 ///  vanishes for any linear density field: it damps particle-scale noise but leaves smooth
-///  fields (a hydrostatic column, the excess pore pressure of a consolidating soil) alone.  The plain
-///  form of the paper diffuses the hydrostatic density gradient itself, which for the caisson's
-///  c_f = 30 m/s (37% compression at 108 m depth) drives a spurious flow; the choice is the
-///  parameter Water/density_diffusion, "molteni_colagrossi" is the paper's eq 25.
-///  momentum (19, n = 1):
+///  fields (a hydrostatic column, the excess pore pressure of a consolidating soil) alone.  The
+///  plain form of the paper diffuses the hydrostatic density gradient itself, which for the
+///  caisson's c_f = 30 m/s (37% compression at 108 m depth) drives a spurious flow; the choice is
+///  the parameter Water/density_diffusion, "molteni_colagrossi" is the paper's eq 25. momentum (19,
+///  n = 1):
 ///    dv_a/dt = -sum_b m_b (p_a/rho_a^2 + p_b/rho_b^2 + Pi_ab) grad_a W_ab
 ///              + sum_b m_b 4 nu (x_ab . grad_a W_ab) / ((rho_a + rho_b)(r^2 + eta^2)) v_ab + g
 ///  Pi_ab: Monaghan's artificial viscosity, -alpha cbar mu_ab / rhobar for v_ab . x_ab < 0,
@@ -32,6 +32,8 @@
 ///  approximately, and the remainder, proportional to p~, drives the pore water sideways along
 ///  walls under load).
 ///  Tait equation of state (12): p = B ((rho/rho0)^gamma - 1), B = rho0 c_f^2 / gamma.
+///  With Water/hydrostatic_split the pressure term is -grad p_h / rho~ (exact, rho_h g below the
+///  reference level) plus the pair sum above of the excess p~ - p_h (walls alike).
 ///
 /// Walls are dummy particles (sph/boundary/walls.h) whose pressure and density were
 /// extrapolated from the water (Adami et al. 2012); they enter the pressure, viscous and
@@ -67,6 +69,16 @@ struct WaterParameters {
   /// L_a = (sum_b V_b x_ba (x) grad_a W_ab)^-1, in the antisymmetric form
   /// -sum_b m_b (p_a/rho_a^2 L_a + p_b/rho_b^2 L_b) grad_a W_ab (linear momentum is conserved).
   bool gradient_correction = false;
+  /// Hydrostatic split of the pressure term: -grad p = -grad p_h - grad (p - p_h), with p_h the
+  /// hydrostatic pressure of this equation of state below the model's reference level
+  /// (WaterModel::hydrostatic_pressure), its gradient rho_h g applied exactly as a body force
+  /// and only the excess p - p_h through the SPH pair sum (walls alike).  The symmetric pair
+  /// sum of a large background pressure is a negative stiffness for the square lattice's
+  /// zero-energy modes (docs/architecture.md, "Departures"), and its lattice error is the
+  /// ~1% background of the uncorrected gradient; the split removes both.  It assumes the free
+  /// surface is near the reference level (a tank or soil at rest, the caisson), not a collapsing
+  /// column: off by default.
+  bool hydrostatic_split = false;
 
   void declare(ParameterVisitor& v);
   /// Re-checks the ranges (for structs filled in code); throws InputError.
@@ -109,13 +121,14 @@ private:
 /// The water particles: the common arrays plus pressure and the per-step scratch arrays.
 template <int dim>
 struct WaterPhase : ParticleArrays<dim> {
-  std::vector<double> p;        ///< pressure [Pa] (from the EOS at the integer level); in a
-                                ///< mixture the pore water pressure of the intrinsic density
-  std::vector<double> c;        ///< speed of sound [m/s] (scratch)
-  std::vector<double> p_rho2;   ///< p n / rho^2 (scratch; n = 1 in pure water)
-  std::vector<double> rho_diff; ///< the density the delta-SPH term diffuses (scratch)
-  std::vector<Mat<dim>> L;      ///< kernel gradient correction matrix (scratch, only if used)
-  std::vector<double> volume;   ///< m / rho (scratch, only with the gradient correction)
+  std::vector<double> p;          ///< pressure [Pa] (from the EOS at the integer level); in a
+                                  ///< mixture the pore water pressure of the intrinsic density
+  std::vector<double> c;          ///< speed of sound [m/s] (scratch)
+  std::vector<double> p_rho2;     ///< p~ / rho~^2 of the pair sum (scratch; the intrinsic pressure
+                                  ///< and density; p~ - p_h with the hydrostatic split)
+  std::vector<double> rho_diff;   ///< the density the delta-SPH term diffuses (scratch)
+  std::vector<Mat<dim>> L;        ///< kernel gradient correction matrix (scratch, only if used)
+  std::vector<double> volume;     ///< m / rho (scratch, only with the gradient correction)
   std::vector<Vec<dim>> grad_rho; ///< renormalised density gradient (scratch, Antuono term)
   // ---- mixture only (empty otherwise): rho is the apparent density n rho~ ----
   std::vector<double> n;        ///< porosity, interpolated from the soil (eq 15) [-]
@@ -173,6 +186,10 @@ struct RateStatistics {
   double max_acceleration = 0.0; ///< max_a |a_a| [m/s^2]
   int max_acceleration_particle = -1;
   void merge(const RateStatistics& o);
+  /// Takes particle `particle`'s signal speed and acceleration magnitude into the maxima.
+  void observe(int particle, double signal_speed, double acceleration) {
+    merge({signal_speed, particle, acceleration, particle});
+  }
 };
 
 /// The water model: parameters, equation of state, gravity and the density-diffusion
@@ -190,6 +207,12 @@ public:
   /// consolidation coefficients of 1e-3 to 1e-1 m^2/s), so it is off in the pores by default
   /// (MixtureParameters::pore_water_diffusion).
   void set_pore_diffusion_factor(double f) { pore_diffusion_ = f; }
+  /// Particles flagged near a structure (ParticleArrays::near) integrate the continuity
+  /// equation with the renormalised divergence, drho_a/dt = rho_a L_a sum_b V_b (v_a - v_b) .
+  /// grad_a W_ab (walls included), which is exact for a linear velocity field on the one-sided
+  /// support next to the structure, instead of the plain sum (Contact/near_structure_density =
+  /// corrected_continuity; ParticleSystem sets it).
+  void set_corrected_continuity_near_structure(bool on) { corrected_near_ = on; }
   const TaitEquationOfState& eos() const { return eos_; }
   const Vec<dim>& gravity() const { return gravity_; }
 
@@ -203,6 +226,12 @@ public:
   double hydrostatic_density(const Vec<dim>& x) const;
   /// Depth of x below the reference level along g (0 above it).
   double depth(const Vec<dim>& x) const;
+  /// The reference level (height along -g of the hydrostatic state's free surface) [m].
+  double reference_level() const { return reference_level_; }
+  /// Moves the reference level (the free water level as it is now, e.g. measured each step by
+  /// the scene): the hydrostatic state, the excess pore pressure, the split and the delta-SPH
+  /// reference follow it.  Throws std::invalid_argument for a value that is not finite.
+  void set_reference_level(double level);
 
   /// Pressure, speed of sound, p/rho^2 and (if used) the hydrostatic density of every particle.
   void update_pressure(WaterPhase<dim>& w) const;
@@ -220,6 +249,12 @@ public:
                       const CellList<dim>& water_cells, const WendlandC2<dim>& kernel) const;
 
 private:
+  /// The corrections compute_rates needs before its pair loop: L (the gradient correction, the
+  /// Antuono term or the corrected continuity next to a structure) and the density gradient
+  /// (Antuono).  Returns whether any particle uses the corrected continuity.
+  bool prepare_corrections(WaterPhase<dim>& w, const CellGrid<dim>& grid,
+                           const CellList<dim>& water_cells, const WallPhase<dim>* walls,
+                           const CellList<dim>* wall_cells, const WendlandC2<dim>& kernel) const;
   void compute_gradient_correction(WaterPhase<dim>& w, const CellGrid<dim>& grid,
                                    const CellList<dim>& water_cells, const WallPhase<dim>* walls,
                                    const CellList<dim>* wall_cells,
@@ -231,10 +266,25 @@ private:
 
   WaterParameters params_;
   double pore_diffusion_ = 0.0;
+  bool corrected_near_ = false;
   TaitEquationOfState eos_;
   Vec<dim> gravity_;
   double g_norm_;
   double reference_level_;
 };
+
+/// The free water level over the vertical band lower <= x[0] <= upper (2D: a band of columns;
+/// the first coordinate is horizontal, the last one vertical and g points down it): the area the
+/// water fills per unit width of the band on top of `bottom`,
+///   level = bottom + sum_a V_a w(x_a) / integral of w,   V_a = m_a / rho_a,
+/// with w = 1 inside the band, tapering linearly to 0 over `taper` beyond each end, so that a
+/// particle crossing an end moves the level continuously.  V_a is the apparent volume (the share
+/// of the mixture a pore-water particle stands for), so the sum counts the soil's pores and the
+/// free water above it alike: the level of the water surface.  The sum runs in index order (the
+/// result does not depend on the thread count).  Throws std::invalid_argument unless
+/// lower < upper and taper >= 0.
+template <int dim>
+double free_water_level(const WaterPhase<dim>& w, double lower, double upper, double taper,
+                        double bottom);
 
 } // namespace caisson::sph

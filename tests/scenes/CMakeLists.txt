@@ -52,6 +52,14 @@ caisson_scene_test(hydrostatic hydrostatic.prm
   CHECK --expect "errors.pressure_rel_l2 < 0.02"
         --columns kinetic_energy,pressure_error --png hydrostatic_pressure.png)
 
+# The same with the hydrostatic split of the pressure term (Water/hydrostatic_split, the
+# caisson's setting; issue 13): the exact body force leaves only the excess to the pair sum, so
+# the lattice error of the uncorrected gradient goes (measured 0.083%, against 0.68% without).
+caisson_scene_test(hydrostatic_split hydrostatic.prm
+  SET Hydrostatic/dx=0.05 Output/particle_interval=0 Output/plots=false
+      Water/hydrostatic_split=true
+  CHECK --expect "errors.pressure_rel_l2 < 0.002" --no-particles)
+
 # Dam break at a/20 (800 particles): surge front against Martin & Moyce (1952), bound 5%.
 caisson_scene_test(dam_break dam_break.prm
   SET DamBreak/dx=0.0028575
@@ -144,6 +152,22 @@ caisson_scene_test(footing footing.prm
 set(CAISSON_SMALL Caisson/soil_width=72 Caisson/soil_depth=48 Structure/Geometry/x_outer=21.6
     Structure/Geometry/height=24 "Structure/Motion/tip_position=21.6,48"
     Caisson/excavation_start=4.8 Output/particle_interval=0 Output/timeseries_interval=0.2)
+# At rest (issue 13, item 1): the caisson held 12 m above the soil for 8 s in a 72 m x 108 m
+# domain (full depth: the background pressure of 1 MPa drives the lattice mode), every water
+# particle's |EPWP| below 2 kPa at every time-series row (measured 1.55 kPa, at the far wall's
+# top; with Kernel/smoothing_ratio = 1.3 and no hydrostatic split it grew to 178 kPa by 8 s,
+# 202 kPa by 9.4 s at the foot of the far wall).
+caisson_scene_test(caisson_at_rest caisson.prm
+  SET Caisson/soil_width=72 Structure/Geometry/x_outer=21.6 Structure/Geometry/height=24
+      "Structure/Motion/tip_position=21.6,120" "Structure/Motion/velocity_schedule=0:0,8:-100"
+      Caisson/final_depth=0.1 "Caisson/report_depths=0.1" Output/checkpoint_interval=0
+      Output/plots=false Output/particle_interval=0 Output/timeseries_interval=0.2
+  CHECK --columns epwp_abs_max,water_level TIMEOUT 600)
+add_test(NAME caisson_at_rest:epwp
+         COMMAND ${CAISSON_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/check_at_rest.py
+                 ${CAISSON_TEST_OUT}/caisson_at_rest 8 2000)
+set_tests_properties(caisson_at_rest:epwp PROPERTIES FIXTURES_REQUIRED caisson_at_rest
+                     LABELS validation)
 # Sinking with excavation to 6.5 m (excavation from 4.8 m): the run completes, soil is removed, the water replenishment
 # conserves momentum (eq 27) to round-off, the blade resistance is positive, EPWP under the
 # blade is positive (compression under the advancing blade).
@@ -219,8 +243,10 @@ endforeach()
 # quasi-static soft wall stops as well (below).  Concrete (E = 3e10 Pa) with the dynamic wall
 # runs to the end: 0.87% from the rigid total resistance (tip 24 mm; no reference says how much
 # that deflection should change the resistance: a regression bound, 3%; with contact_velocity
-# = full it was 7%, bound 10%); EPWP under the blade 2.0% from the rigid one (bound 5%): with
-# the hydrostatic-referenced eq 23 it is ~1.3 kPa at 2 m, so 2% is 27 Pa.
+# = full it was 7%, bound 10%); EPWP under the blade: with the caisson's numerics of issue 13
+# (h = 1.41 dx, split, corrected continuity) it is about -1 kPa at 2 m (-1.16 rigid, -0.97 kPa
+# FE, measured 2026-12-18), a few particles in the box, so the bound is absolute: 0.5 kPa, 2%
+# of the 26 kPa the box reads at 7 m.
 caisson_input_test(stability:caisson_soft_fem 3 "Unstable"
   ${CAISSON_SCENES}/caisson.prm ${CAISSON_SMALL_ARGS} --set Structure/kind=fem
   --set Structure/youngs_modulus=3e7 --output ${CAISSON_TEST_OUT}/soft_fem_dynamic)
@@ -231,7 +257,7 @@ caisson_scene_test(caisson_mode_fem_concrete caisson.prm
 add_test(NAME caisson_rigid_vs_fem_concrete:compare
          COMMAND ${CAISSON_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/compare_runs.py
                  ${CAISSON_TEST_OUT}/caisson_mode_rigid ${CAISSON_TEST_OUT}/caisson_mode_fem_concrete
-                 reports.d2m.epwp_blade:0.05 reports.d2m.total_resistance:0.03)
+                 reports.d2m.epwp_blade:0.05:500 reports.d2m.total_resistance:0.03)
 set_tests_properties(caisson_rigid_vs_fem_concrete:compare PROPERTIES
                      FIXTURES_REQUIRED "caisson_mode_rigid;caisson_mode_fem_concrete"
                      LABELS validation)

@@ -179,3 +179,39 @@ TEST_CASE("Leapfrog integrates free fall exactly", "[sph][time]") {
   CHECK(p.x[0][1] == Approx(-0.5 * 9.81 * t * t).epsilon(1e-10));
   CHECK(p.v[0][1] == Approx(-9.81 * t).epsilon(1e-10));
 }
+
+TEST_CASE("The free water level is the water's area per unit width of the band",
+          "[sph][water][level]") {
+  // A pool 10 m wide on y = 0 at dx = 0.5: 20 columns of 14 rows, so the level is 7 m; a
+  // pore-water particle counts with its apparent volume m / rho (here n = 0.4 of its cell).
+  const double dx = 0.5;
+  WaterPhase<2> w;
+  std::int64_t id = 0;
+  for (const auto& p : lattice_in_box<2>(Vec<2>(0, 0), Vec<2>(10, 7), dx))
+    w.push_back(p, 1000 * dx * dx, 1000, id++);
+  CHECK(free_water_level(w, 2.0, 8.0, 0.0, 0.0) == Approx(7.0).epsilon(1e-12));
+  CHECK(free_water_level(w, 2.0, 8.0, 2 * dx, 0.0) == Approx(7.0).epsilon(1e-12));
+  // pores: the apparent volume is the cell's, whatever the porosity (the level of the mixture)
+  WaterPhase<2> pores = w;
+  for (std::size_t a = 0; a < pores.size(); ++a) {
+    pores.m[a] *= 0.4;
+    pores.rho[a] *= 0.4;
+  }
+  CHECK(free_water_level(pores, 2.0, 8.0, dx, 0.0) == Approx(7.0).epsilon(1e-12));
+  // one more particle on the surface inside the band raises the level by dx^2 / width
+  WaterPhase<2> more = w;
+  more.push_back(Vec<2>(5.25, 7.25), 1000 * dx * dx, 1000, id++);
+  CHECK(free_water_level(more, 2.0, 8.0, 0.0, 0.0) == Approx(7.0 + dx * dx / 6.0).epsilon(1e-12));
+  // a particle moving out through the band's end changes the level continuously (taper)
+  double previous = NAN, largest_jump = 0;
+  for (double x = 7.0; x < 10.0; x += 0.01) {
+    more.x.back()[0] = x;
+    const double level = free_water_level(more, 2.0, 8.0, 2 * dx, 0.0);
+    if (!std::isnan(previous))
+      largest_jump = std::max(largest_jump, std::abs(level - previous));
+    previous = level;
+  }
+  CHECK(largest_jump < 0.01 * dx * dx / 6.0 * 10); // steps of 0.01 m over a 1 m taper
+  CHECK(previous == Approx(7.0).epsilon(1e-12));   // beyond the taper: not counted
+  CHECK_THROWS(free_water_level(w, 8.0, 2.0, 0.0, 0.0));
+}
