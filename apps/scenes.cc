@@ -14,6 +14,7 @@ std::unique_ptr<Scene> make_column_collapse_scene();
 std::unique_ptr<Scene> make_saturated_column_scene();
 std::unique_ptr<Scene> make_consolidation_scene();
 std::unique_ptr<Scene> make_footing_scene();
+std::unique_ptr<Scene> make_earth_pressure_scene();
 std::unique_ptr<Scene> make_cantilever_scene();
 std::unique_ptr<Scene> make_elastic_plate_scene();
 std::unique_ptr<Scene> make_caisson_scene();
@@ -30,6 +31,7 @@ const std::vector<std::pair<std::string, Factory>>& registry() {
       {"saturated_column", make_saturated_column_scene},
       {"consolidation", make_consolidation_scene},
       {"footing", make_footing_scene},
+      {"earth_pressure", make_earth_pressure_scene},
       {"cantilever", make_cantilever_scene},
       {"elastic_plate", make_elastic_plate_scene},
   };

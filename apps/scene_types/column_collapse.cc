@@ -46,6 +46,9 @@ public:
                "Condition of the soil on the floor (friction: Soil/wall_friction_angle)");
       v.real("static_threshold", threshold_, "-", Range::positive(),
              "A particle that moved less than this many dx belongs to the undisturbed wedge");
+      v.real("toe_height", toe_height_, "m", Range::positive(),
+             "Height threshold of the run-out: the toe is the furthest point where the deposit "
+             "is at least this thick (the SPH volume fraction reaches 0.5 at this height)");
     }
     {
       Section s(v, "Soil");
@@ -110,6 +113,18 @@ public:
     summary["failure_angle_initial_deg"] = initial_angle_;
     summary["failure_angle_initial_time"] = initial_angle_time_;
     summary["runout_normalised"] = (runout() - width_) / width_;
+    summary["toe_height"] = toe_height_;
+    summary["runout_gauge_one_h"] = runout_gauge_h();
+    // The 2D collapse scaling for small aspect ratios a = H0/L0: (d - L0)/L0 = 1.2 a (Lube,
+    // Huppert, Sparks & Freundt 2005, Phys. Rev. E 72:041301) and a final height H0 at the wall
+    // (a below ~1; Lajeunesse, Monnier & Homsy 2005, Phys. Fluids 17:103302, find the same
+    // linear regime in their 2D channel).
+    const double aspect = height_ / width_;
+    const double lube = width_ * (1.0 + 1.2 * aspect);
+    summary["aspect_ratio"] = aspect;
+    summary["runout_lube_2005"] = lube;
+    summary["errors"]["runout_vs_lube_2005"] = std::abs(runout() - lube) / lube;
+    summary["errors"]["final_height_vs_h0"] = std::abs(final_height() - height_) / height_;
     summary["final_height"] = final_height();
     summary["final_height_normalised"] = final_height() / height_;
     summary["failure_angle_final_deg"] = angle;
@@ -123,6 +138,10 @@ public:
       f << format_real(s.x[i][0]) << "," << format_real(s.x[i][1]) << "," << format_real(s.x0[i][0])
         << "," << format_real(s.x0[i][1]) << "," << format_real((s.x[i] - s.x0[i]).norm()) << ","
         << format_real(s.plastic_strain[i]) << "\n";
+    std::ofstream p(out_dir + "/final_profile.csv");
+    p << "x,surface_height\n";
+    for (double x = 0.5 * dx_; x < floor_; x += dx_)
+      p << format_real(x) << "," << format_real(surface_height(x)) << "\n";
     std::ofstream g(out_dir + "/failure_surface.csv");
     g << "y0,x0_boundary\n";
     for (const auto& [y, x] : wedge_boundary())
@@ -143,22 +162,45 @@ private:
     return xmax + 0.5 * dx_;
   }
 
-  /// The toe of the deposit as a gauge sees it (as the dam break's front): the furthest point
-  /// one smoothing length above the floor where the soil's SPH volume fraction reaches 0.5;
-  /// isolated particles strung out ahead of the toe do not count.
-  double runout() const {
+  /// The toe of the deposit at the height z above the floor: the furthest point on the line
+  /// y = z where the soil's SPH volume fraction reaches 0.5 (a gauge, as the dam break's
+  /// front); isolated particles strung out ahead of the toe do not count.
+  double runout_at(double z) const {
     const auto& s = *system_->soil;
     const auto& k = system_->kernel();
-    const double h = k.h();
-    for (double x = runout_particle() + h; x > 0; x -= 0.1 * dx_) {
+    for (double x = runout_particle() + k.h(); x > 0; x -= 0.1 * dx_) {
       double sum = 0;
-      sph::for_each_neighbour(system_->grid(), system_->soil_cells(), sph::Vec<2>(x, h),
+      sph::for_each_neighbour(system_->grid(), system_->soil_cells(), sph::Vec<2>(x, z),
                               k.support2(), [&](int j, const sph::Vec<2>&, double r2) {
                                 const auto b = static_cast<std::size_t>(j);
                                 sum += s.m[b] / s.rho[b] * k.w(std::sqrt(r2));
                               });
       if (sum >= 0.5)
         return x;
+    }
+    return 0.0;
+  }
+  /// The run-out: the toe at ColumnCollapse/toe_height, a height fixed in metres so that the
+  /// measure does not thin with the resolution (one smoothing length, the gauge of the first
+  /// version, was 6.5 mm at dx = 5 mm and 1.6 mm at 1.25 mm).
+  double runout() const { return runout_at(toe_height_); }
+  /// The toe one smoothing length above the floor (the first version's measure).
+  double runout_gauge_h() const { return runout_at(system_->kernel().h()); }
+
+  /// The deposit's surface height at x: the highest y at which the volume fraction reaches
+  /// 0.5 (scanned down from 1.2 H0 in steps of dx/10), 0 if none.
+  double surface_height(double x) const {
+    const auto& s = *system_->soil;
+    const auto& k = system_->kernel();
+    for (double y = 1.2 * height_; y > 0; y -= 0.1 * dx_) {
+      double sum = 0;
+      sph::for_each_neighbour(system_->grid(), system_->soil_cells(), sph::Vec<2>(x, y),
+                              k.support2(), [&](int j, const sph::Vec<2>&, double r2) {
+                                const auto b = static_cast<std::size_t>(j);
+                                sum += s.m[b] / s.rho[b] * k.w(std::sqrt(r2));
+                              });
+      if (sum >= 0.5)
+        return y;
     }
     return 0.0;
   }
@@ -232,7 +274,8 @@ private:
     return fitted_angle(pts);
   }
 
-  double width_ = 0.2, height_ = 0.1, floor_ = 0.6, dx_ = 0.002, slope_ = 90, threshold_ = 1.0;
+  double width_ = 0.2, height_ = 0.1, floor_ = 0.6, dx_ = 0.002, slope_ = 90, threshold_ = 1.0,
+         toe_height_ = 0.01;
   sph::WallSlip floor_slip_ = sph::WallSlip::no_slip;
   double initial_angle_ = NAN, initial_angle_time_ = NAN;
   sph::SoilParameters soil_;

@@ -69,10 +69,17 @@ void SoilParameters::declare(ParameterVisitor& v) {
          "Exponent n of f = W(r)/W(dx) in the artificial stress");
   v.flag("gradient_correction", gradient_correction,
          "Kernel gradient correction of the stress divergence and the velocity gradient");
+  v.flag("structure_gradient_correction", structure_gradient_correction,
+         "With gradient_correction: correct also the particles within a kernel support of a "
+         "structure (whose support the structure truncates; false: plain gradients there, "
+         "the contact then carries the soil's stress on the wall)");
   v.real("damping", damping, "-", Range::closed(0.0, 1.0),
          "Velocity damping xi of the soil, a -= xi (c/h) v (for quasi-static settling); 0 = off");
   v.real("wall_friction_angle", wall_friction_angle, "deg", Range::closed_open(0.0, 90.0),
          "Coulomb friction angle between soil and walls of type 'friction'");
+  v.real("wall_slip_velocity", wall_slip_velocity, "m/s", Range::positive(),
+         "Slip speed over which the sliding friction of 'friction' walls ramps up from 0 to "
+         "tan(delta) |sigma_nn| (a regularisation of Coulomb's sign function)");
   v.choice("earth_pressure", earth_pressure,
            {{"jaky", EarthPressure::jaky},
             {"elastic", EarthPressure::elastic},
@@ -137,6 +144,7 @@ void SoilModel<dim>::extrapolate_to_walls(WallPhase<dim>& walls, const SoilPhase
                                           const WendlandC2<dim>& kernel) const {
   const long n = static_cast<long>(walls.size());
   const double tan_delta = std::tan(params_.wall_friction_angle * pi / 180.0);
+  const double slip_velocity = params_.wall_slip_velocity;
   const double rho0 = params_.dry_density();
   const bool mixture = !soil.grad_p.empty();
   const double inv_grain = 1.0 / params_.grain_density;
@@ -174,27 +182,44 @@ void SoilModel<dim>::extrapolate_to_walls(WallPhase<dim>& walls, const SoilPhase
     const double weight = sum_body_r / sum_w; // rho g . (x_w - x_s) >= 0 below
     for (int d = 0; d < 3; ++d)
       sigma(d, d) -= weight;
+    const Vec<dim> v_tilde = sum_v / sum_w;
     // Boundary condition on the wall's shear stress (in the wall frame n, t).
     if (slip != WallSlip::no_slip && n_w.squaredNorm() > 0) {
       const Mat<dim> s2 = in_plane<dim>(sigma);
       const Vec<dim> traction = s2 * n_w;
       const double s_nn = n_w.dot(traction);
       const Vec<dim> tau = traction - s_nn * n_w; // shear traction on the wall plane
-      const double tau_norm = tau.norm();
-      double keep = 0.0;
-      if (slip == WallSlip::friction && tau_norm > 0) {
+      Vec<dim> tau_new = Vec<dim>::Zero();        // free slip
+      if (slip == WallSlip::friction) {
+        // Coulomb: the extrapolated shear capped at tan(delta) |sigma_nn| ...
         const double cap = tan_delta * std::max(0.0, -s_nn);
-        keep = std::min(1.0, cap / tau_norm);
+        const double tau_norm = tau.norm();
+        tau_new = tau_norm > cap ? Vec<dim>(tau * (cap / tau_norm)) : tau;
+        // ... and at least the sliding friction against the soil's slip: the wall's normal
+        // stress (with the weight term) times tan(delta), ramped in over wall_slip_velocity.
+        // The soil's own shear at the wall is ~0 where it cannot carry one (a sheet one or
+        // two particles thick that spreads, its stress at the apex), so the cap alone gave
+        // no friction there.
+        const Vec<dim> v_rel = v_tilde - walls.v_wall[w];
+        const Vec<dim> slip_t = v_rel - v_rel.dot(n_w) * n_w;
+        const double speed = slip_t.norm();
+        if (speed > 0 && cap > 0) {
+          const Vec<dim> dir = slip_t / speed;
+          const double needed = cap * std::min(1.0, speed / slip_velocity);
+          const double along = tau_new.dot(dir);
+          if (along < needed)
+            tau_new += (needed - along) * dir;
+          const double norm = tau_new.norm();
+          if (norm > cap)
+            tau_new *= cap / norm;
+        }
       }
-      if (tau_norm > 0) {
-        // remove (1 - keep) of the shear traction: sigma -= (1-keep) (n (x) tau + tau (x) n)
-        const Mat<dim> dsig = (1.0 - keep) * (n_w * tau.transpose() + tau * n_w.transpose());
-        sigma.template topLeftCorner<dim, dim>() -= dsig;
-      }
+      // replace the shear traction: sigma += n (x) dtau + dtau (x) n, dtau = tau_new - tau
+      const Vec<dim> dtau = tau_new - tau;
+      sigma.template topLeftCorner<dim, dim>() += n_w * dtau.transpose() + dtau * n_w.transpose();
     }
     walls.soil_stress[w] = sigma;
     walls.soil_rho[w] = sum_rho / sum_w;
-    const Vec<dim> v_tilde = sum_v / sum_w;
     if (slip == WallSlip::no_slip)
       walls.soil_v[w] = 2.0 * walls.v_wall[w] - v_tilde;
     else
@@ -244,6 +269,14 @@ RateStatistics SoilModel<dim>::compute_rates(SoilPhase<dim>& s, const CellGrid<d
     if (walls != nullptr)
       add_correction_moments(s.L, s.x, grid, *wall_cells, walls->volume.data(), kernel);
     invert_correction(s.L);
+    // Where the structure truncates the support (no dummies behind its surface), the
+    // correction of the symmetric stress divergence distorts the boundary force that the
+    // contact balances (issue 14: +11% on the at-rest wall thrust, the two soil columns next to
+    // the wall unloaded by 30% and 12%): plain gradients there unless asked otherwise.
+    if (!params_.structure_gradient_correction && s.near.size() == s.size())
+      for (std::size_t k = 0; k < s.size(); ++k)
+        if (s.near[k])
+          s.L[k] = Mat<dim>::Identity();
   }
   if (art)
     compute_artificial_stress(s);

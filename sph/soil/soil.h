@@ -21,8 +21,12 @@
 /// the soil counterpart of Adami et al.'s pressure extrapolation (the isotropic weight term keeps
 /// the wall in equilibrium with the soil above it), and a velocity for the strain rate: no-slip
 /// 2 v_wall - v~, free-slip and friction walls mirror only the normal component.  On free-slip
-/// walls the wall shear stress sigma_nt is removed, on friction walls it is capped at
-/// tan(delta) max(0, -sigma_nn) (Coulomb, delta = Soil/wall_friction_angle).
+/// walls the wall shear stress sigma_nt is removed; on friction walls (Coulomb, delta =
+/// Soil/wall_friction_angle) it is capped at tau_c = tan(delta) max(0, -sigma_nn) and, where the
+/// soil slides along the wall (extrapolated slip velocity v_t), raised to at least
+/// tau_c min(1, |v_t| / Soil/wall_slip_velocity) against the slip: the sliding friction of the
+/// wall's normal stress (weight term included), which a sheet of soil one or two particles
+/// thick cannot carry in its own stress (issue 14: the collapse's run-out sheet).
 
 #include <functional>
 #include <string>
@@ -53,8 +57,11 @@ struct SoilParameters {
   double artificial_stress = 0.5;           ///< eps of the artificial stress (Gray et al. 2001) [-]
   double artificial_stress_exponent = 2.55; ///< n of f_ij^n [-]
   bool gradient_correction = true;          ///< kernel gradient correction
-  double damping = 0.0;                     ///< velocity damping xi: a -= xi (c/h) v [-]
-  double wall_friction_angle = 0.0;         ///< delta of friction walls [deg]
+  /// the correction also next to a structure (true) or plain gradients there (false)
+  bool structure_gradient_correction = true;
+  double damping = 0.0;             ///< velocity damping xi: a -= xi (c/h) v [-]
+  double wall_friction_angle = 0.0; ///< delta of friction walls [deg]
+  double wall_slip_velocity = 1e-3; ///< friction walls: slip speed of full friction [m/s]
   EarthPressure earth_pressure = EarthPressure::jaky; ///< initial K0
   double k0 = 0.5;                                    ///< K0 when earth_pressure = value [-]
 
