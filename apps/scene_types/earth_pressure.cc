@@ -136,8 +136,10 @@ public:
              "Height of the depth bins of the wall-pressure profiles");
       v.choice("floor", floor_slip_,
                sph::wall_slip_options(
-                   {sph::WallSlip::no_slip, sph::WallSlip::friction, sph::WallSlip::free_slip}),
-               "Condition of the soil on the floor (friction: Soil/wall_friction_angle)");
+                   {sph::WallSlip::free_slip, sph::WallSlip::no_slip, sph::WallSlip::friction}),
+               "Condition of the soil on the floor: free_slip (a smooth base, no shear on "
+               "horizontal planes: Rankine's conditions), no_slip, friction "
+               "(Soil/wall_friction_angle)");
       v.choice("reference_friction", reference_friction_,
                {{"plane_strain_flow", ReferenceFriction::plane_strain_flow},
                 {"soil", ReferenceFriction::soil}},
@@ -146,7 +148,8 @@ public:
                "phi = 36.2, psi = 0) or soil (Soil/friction_angle)");
       v.real("stress_offset", stress_offset_, "-", Range::closed(0.0, 5.0),
              "Distance of the stress sample points from the wall face, in particle spacings "
-             "(0: on the face)");
+             "(0: on the face; the soil within a kernel support of a contact face, 2.8 dx, is "
+             "unloaded, so the default 3 samples beyond it: docs/validation.md)");
       v.choice("stress_sampling", interpolation_,
                {{"linear", sph::WallStressInterpolation::linear},
                 {"shepard", sph::WallStressInterpolation::shepard}},
@@ -419,8 +422,14 @@ private:
   }
 
   void record(double dt) {
-    const auto& c = system_->contacts();
+    // The soil stress on the face, from the top of the layer down to the floor.
+    const auto& sys = *system_;
     const double x_face = face_x_;
+    const auto samples = sph::sample_wall_stress(
+        *sys.soil, sys.grid(), sys.soil_cells(), sys.kernel(), sph::Vec<2>(x_face, 1.25 * height_),
+        sph::Vec<2>(x_face, 0.0), sph::Vec<2>(1.0, 0.0), 0.5 * dx_, &sys.contact->occluder(),
+        sph::WallStressOptions{interpolation_, stress_offset_ * dx_, 0.3});
+    const auto& c = system_->contacts();
     double thrust = 0, shear = 0;
     const bool window = in_window();
     for (std::size_t k = 0; k < c.size(); ++k) {
@@ -443,15 +452,14 @@ private:
         }
       }
     }
-    // The soil stress on the face, from the top of the layer down to the floor.
-    const auto& sys = *system_;
-    const auto samples = sph::sample_wall_stress(
-        *sys.soil, sys.grid(), sys.soil_cells(), sys.kernel(), sph::Vec<2>(x_face, 1.25 * height_),
-        sph::Vec<2>(x_face, 0.0), sph::Vec<2>(1.0, 0.0), 0.5 * dx_, &sys.contact->occluder(),
-        sph::WallStressOptions{interpolation_, stress_offset_ * dx_, 0.3});
-    double thrust_stress = 0;
-    for (const auto& s : samples)
+    double thrust_stress = 0, pore_share = 0;
+    for (const auto& s : samples) {
       thrust_stress += s.normal_pressure * 0.5 * dx_;
+      pore_share += s.skeleton_pore_pressure * 0.5 * dx_;
+    }
+    // Saturated: the soil's contact forces carry sigma' and the skeleton's share (1 - n) p of
+    // the pore pressure (sph/soil/wall_stress.h); the effective thrust is theirs less it.
+    thrust -= pore_share;
     last_k_contact_ = thrust / half_gamma_h2_;
     last_k_stress_ = thrust_stress / half_gamma_h2_;
     last_shear_force_ = shear;
@@ -464,6 +472,12 @@ private:
       const double h = height_;
       stress_bins_->add(
           samples, [h](const sph::Vec<2>& p) { return h - p[1]; }, dt);
+      for (const auto& smp : samples) {
+        const double z = h - smp.point[1];
+        const auto b = static_cast<std::size_t>(std::floor(z / bin_width_));
+        if (z >= 0 && b < contact_bins_.size())
+          contact_bins_[b] -= smp.skeleton_pore_pressure * 0.5 * dx_ * dt;
+      }
     }
   }
 
@@ -517,9 +531,9 @@ private:
   ReferenceFriction reference_friction_ = ReferenceFriction::plane_strain_flow;
   sph::WallStressInterpolation interpolation_ = sph::WallStressInterpolation::linear;
   double height_ = 10.0, length_ = 30.0, dx_ = 0.5, speed_ = 0.1, travel_ = 0.05, settle_ = 1.0,
-         ramp_ = 0.5, window_ = 0.2, bin_width_ = 0.5, stress_offset_ = 0.0;
+         ramp_ = 0.5, window_ = 0.2, bin_width_ = 0.5, stress_offset_ = 3.0;
   bool saturated_ = false;
-  sph::WallSlip floor_slip_ = sph::WallSlip::no_slip;
+  sph::WallSlip floor_slip_ = sph::WallSlip::free_slip;
   sph::SoilParameters soil_;
   sph::WaterParameters water_;
   sph::MixtureParameters mixture_;

@@ -61,7 +61,10 @@ struct SoilParameters {
   bool structure_gradient_correction = true;
   double damping = 0.0;             ///< velocity damping xi: a -= xi (c/h) v [-]
   double wall_friction_angle = 0.0; ///< delta of friction walls [deg]
-  double wall_slip_velocity = 1e-3; ///< friction walls: slip speed of full friction [m/s]
+  /// friction walls: the slip speed of full friction [m/s].  Below it the friction is a viscous
+  /// drag of rate tan(delta) |sigma_nn| / (rho dx v_slip), explicit-stable while that rate
+  /// times dt stays below 2 (1e-3 m/s went unstable in the collapse at dx = 2.5 mm; 0.02: 0.1)
+  double wall_slip_velocity = 0.02;
   EarthPressure earth_pressure = EarthPressure::jaky; ///< initial K0
   double k0 = 0.5;                                    ///< K0 when earth_pressure = value [-]
 

@@ -32,7 +32,9 @@ std::vector<WallStressSample> sample_wall_stress(const SoilPhase<2>& soil, const
     const Vec<2> x = a + ((k + 0.5) * step) * tangent + options.offset * normal;
     const Vec<2> x_test = x + lift * normal;
     // Moments of the visible neighbours: Shepard sums and the linear MLS system.
-    double sum_w = 0.0;
+    double sum_w = 0.0, sum_share = 0.0;
+    const bool mixture =
+        soil.pore_pressure.size() == soil.size() && soil.porosity.size() == soil.size();
     Tensor3 sum_sigma = Tensor3::Zero();
     Eigen::Matrix3d moments = Eigen::Matrix3d::Zero();
     struct Term {
@@ -52,6 +54,8 @@ std::vector<WallStressSample> sample_wall_stress(const SoilPhase<2>& soil, const
                            return;
                          sum_w += vw;
                          sum_sigma += vw * soil.stress[j];
+                         if (mixture)
+                           sum_share += vw * (1.0 - soil.porosity[j]) * soil.pore_pressure[j];
                          const Eigen::Vector3d p(1.0, r[0], r[1]);
                          moments += vw * (p * p.transpose());
                          terms.push_back({r, vw, j});
@@ -77,6 +81,7 @@ std::vector<WallStressSample> sample_wall_stress(const SoilPhase<2>& soil, const
     sample.normal_pressure = -normal.dot(traction);
     sample.shear_stress = tangent.dot(traction);
     sample.support = sum_w;
+    sample.skeleton_pore_pressure = sum_share / sum_w;
     sample.neighbours = static_cast<int>(terms.size());
     samples.push_back(sample);
   }

@@ -51,7 +51,13 @@ struct WallStressSample {
   double normal_pressure = 0.0;  ///< p_n = -n . sigma n, compression positive [Pa]
   double shear_stress = 0.0;     ///< tau = t . sigma n [Pa]
   double support = 0.0;          ///< sum_j V_j W_j at the point [-] (about 0.5 on a flat face)
-  int neighbours = 0;            ///< soil particles that entered the sum
+  /// In a mixture (soil.pore_pressure sized): the skeleton's share of the pore pressure at the
+  /// point, (1 - n) p~, Shepard-interpolated from the soil particles [Pa]; 0 for a dry soil.
+  /// The soil's contact force on a wall carries it besides sigma' (the skeleton takes (1 - n)
+  /// of the water's pressure force, sph/mixture/mixture.h; the water's contact the rest), so
+  /// the effective pressure from the soil's contact forces is theirs less this share.
+  double skeleton_pore_pressure = 0.0;
+  int neighbours = 0; ///< soil particles that entered the sum
 };
 
 /// Samples the soil stress at points spaced at most `spacing` along the face from `a` to `b`

@@ -120,6 +120,37 @@ caisson_scene_test(column_collapse column_collapse.prm
         --expect "runout_normalised > 0.5" --columns runout,height
         --png column_collapse_profile.png)
 
+# ---- earth pressure on a rigid wall (issue 14) ----------------------------------------------
+# Reduced size: H = 10 m at dx = 1 m (10 rows, 300 particles), bins of 1 m.  The contact-force
+# thrust coefficient converges at about first order (docs/validation.md: at rest 8.5%, 4.2%,
+# 2.5% at dx = 1, 0.5, 0.25 m), so the bounds at dx = 1 m are the measured errors at that size
+# with a margin, not the issue's bounds at the default size (K0 5%, K_a 10%, K_p 15%, met at
+# dx = 0.5 m).
+set(EARTH_PRESSURE_SMALL EarthPressure/dx=1 EarthPressure/bin_width=1 Output/plots=false)
+# At rest (smooth wall, smooth floor): K0 = 1 - sin(36.2) = 0.409; measured 8.5% at dx = 1 m.
+# The wall-face stress three spacings into the soil agrees with the contact thrust within 0.3%
+# (0.15% and 0.6% at dx = 0.5 and 0.25 m).
+caisson_scene_test(earth_pressure_at_rest earth_pressure.prm
+  SET ${EARTH_PRESSURE_SMALL}
+  CHECK --expect "errors.k0 < 0.12" --expect "errors.profile_l2 < 0.25"
+        --expect "errors.stress_vs_contact < 0.03"
+        --expect "odd_even_offset_max < 0.01" --columns k_contact,k_stress)
+# Active, smooth wall: Rankine K_a at the plane-strain flow angle (34.0 deg), 0.283; measured
+# 2.7% at dx = 1 m.  Half of the drop from K0 to K_a takes 0.0004 H of wall travel at dx = 1 m
+# (0.0002-0.0004 H at every dx; the usual fraction for the whole drop is 0.001-0.004 H); the 90%
+# point is noisy at this size (0.02 H at dx = 1 m, 0.002 H at 0.5 m), so the check takes the 50%.
+caisson_scene_test(earth_pressure_active earth_pressure.prm
+  SET ${EARTH_PRESSURE_SMALL} EarthPressure/mode=active
+  CHECK --expect "errors.ka < 0.10" --expect "mobilisation_u50_over_h < 0.002"
+        --columns wall_displacement,k_contact)
+# Passive, rough wall (Contact/soil_friction = 0.472, delta = 25.3 deg) on a rough floor:
+# Lancellotta's K_p = 6.27 (plane Coulomb would be 9.35); measured 4.5% at dx = 1 m.
+caisson_scene_test(earth_pressure_passive_rough earth_pressure.prm
+  SET ${EARTH_PRESSURE_SMALL} EarthPressure/mode=passive EarthPressure/travel=0.1
+      EarthPressure/floor=no_slip Contact/soil_friction=0.472
+  CHECK --expect "errors.kp < 0.15" --expect "wall_shear_over_thrust > 0.3"
+        --columns wall_displacement,k_contact)
+
 # ---- soil stability -----------------------------------------------------------------------
 # 100 times stiffer soil (E = 4.5 GPa): the automatic step follows the 10 times faster P-wave.
 caisson_scene_test(stability_stiff_soil geostatic.prm
