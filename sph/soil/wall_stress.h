@@ -19,6 +19,12 @@
 /// the shear stress  tau = t . sigma n  along the face's unit tangent t (from its first point to
 /// its second).
 ///
+/// Where to sample (measured in earth_pressure.prm, docs/validation.md): the soil within a
+/// kernel support (2h) of a contact face is unloaded horizontally, its support truncated by the
+/// structure, so points on the face (offset 0) read the at-rest thrust 28-39% low; with
+/// offset = 3 dx (beyond 2h = 2.8 dx at h/dx = 1.41) the thrust agrees with the contact
+/// reactions' within 2% in dry soil (the stress varies little across that strip there).
+///
 /// WallStressBins averages the samples over bins along a coordinate of the caller's choice
 /// (depth) and over time (dt-weighted), the window the caller declares by what it adds.
 
