@@ -46,9 +46,10 @@ public:
                "Condition of the soil on the floor (friction: Soil/wall_friction_angle)");
       v.real("static_threshold", threshold_, "-", Range::positive(),
              "A particle that moved less than this many dx belongs to the undisturbed wedge");
-      v.real("toe_height", toe_height_, "m", Range::positive(),
-             "Height threshold of the run-out: the toe is the furthest point where the deposit "
-             "is at least this thick (the SPH volume fraction reaches 0.5 at this height)");
+      v.real("toe_height", toe_height_, "-", Range::open(0.0, 1.0),
+             "Height threshold of the run-out, as a fraction of the column's height: the toe is "
+             "the furthest point where the deposit is at least this thick (the SPH volume "
+             "fraction reaches 0.5 at this height)");
     }
     {
       Section s(v, "Soil");
@@ -113,7 +114,7 @@ public:
     summary["failure_angle_initial_deg"] = initial_angle_;
     summary["failure_angle_initial_time"] = initial_angle_time_;
     summary["runout_normalised"] = (runout() - width_) / width_;
-    summary["toe_height"] = toe_height_;
+    summary["toe_height"] = toe_height_ * height_;
     summary["runout_gauge_one_h"] = runout_gauge_h();
     // The 2D collapse scaling for small aspect ratios a = H0/L0: (d - L0)/L0 = 1.2 a (Lube,
     // Huppert, Sparks & Freundt 2005, Phys. Rev. E 72:041301) and a final height H0 at the wall
@@ -180,10 +181,10 @@ private:
     }
     return 0.0;
   }
-  /// The run-out: the toe at ColumnCollapse/toe_height, a height fixed in metres so that the
-  /// measure does not thin with the resolution (one smoothing length, the gauge of the first
-  /// version, was 6.5 mm at dx = 5 mm and 1.6 mm at 1.25 mm).
-  double runout() const { return runout_at(toe_height_); }
+  /// The run-out: the toe at ColumnCollapse/toe_height H0, a height fixed against the column
+  /// (not the resolution) so that the measure does not thin with dx (one smoothing length, the
+  /// gauge of the first version, was 6.5 mm at dx = 5 mm and 1.6 mm at 1.25 mm).
+  double runout() const { return runout_at(toe_height_ * height_); }
   /// The toe one smoothing length above the floor (the first version's measure).
   double runout_gauge_h() const { return runout_at(system_->kernel().h()); }
 
@@ -275,7 +276,7 @@ private:
   }
 
   double width_ = 0.2, height_ = 0.1, floor_ = 0.6, dx_ = 0.002, slope_ = 90, threshold_ = 1.0,
-         toe_height_ = 0.01;
+         toe_height_ = 0.1;
   sph::WallSlip floor_slip_ = sph::WallSlip::no_slip;
   double initial_angle_ = NAN, initial_angle_time_ = NAN;
   sph::SoilParameters soil_;
