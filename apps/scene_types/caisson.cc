@@ -43,6 +43,7 @@
 #include "coupling/coupled_step.h"
 #include "coupling/structure.h"
 #include "sph/core/lattice.h"
+#include "sph/soil/wall_stress.h"
 #include "sph/solver/excavation.h"
 
 namespace caisson::app {
@@ -58,10 +59,14 @@ constexpr double kWallFreeboard = 0.25;
 constexpr double kOutMargin = 0.5;
 /// Depths closer than this count as reached (report depths, excavation levels) [m].
 constexpr double kDepthTolerance = 1e-9;
+/// The sidewall stress measure samples the soil this many dx outside the outer face (beyond the
+/// kernel support 2h = 2.8 dx that the wall truncates; issue 14, docs/validation.md).
+constexpr double kStressOffset = 3.0;
 /// The layout version of the scene's restart state (save_state()).  Version 2 stored every value
-/// under its own name; version 3 adds the water level and the bevel-normal EPWP profile.  Other
+/// under its own name; version 3 adds the water level and the bevel-normal EPWP profile, 4 the
+/// sidewall stress measure.  Other
 /// versions (version 1: values in a fixed order) are refused.
-constexpr double kStateVersion = 3;
+constexpr double kStateVersion = 4;
 
 class CaissonScene : public ParticleScene {
 public:
@@ -340,6 +345,9 @@ private:
   /// The EPWP at those points now (Shepard interpolation of the water's EPWP over the visible
   /// water particles; NaN where the kernel sum is below half a full support's).
   std::vector<double> epwp_along_bevel_normal() const;
+  /// Adds the soil's effective pressure sampled outside the outer face (sph::sample_wall_stress)
+  /// to the stress bins, weighted with dt.
+  void sample_outer_face(double dt);
   /// Updates field_epwp_now_ and field_epwp_extreme_ from the water's EPWP of this step.
   void track_field_epwp();
   void write_report(double target);
@@ -377,6 +385,8 @@ private:
   sph::ExcavationTotals excavation_;
   ForceAverages row_, window_sum_;
   std::vector<double> bins_; ///< sidewall: sum of the outer face's horizontal force dt per dx
+  /// sidewall, the stress measure: sum of p_n dt and of dt per bin of dx (sample_outer_face)
+  std::vector<double> stress_bins_, stress_time_;
   std::vector<Report> reports_;
   std::vector<ResistanceRow> resistance_rows_;
 };
@@ -582,8 +592,11 @@ FaceForces CaissonScene::face_forces(double dt, bool in_window) {
 void CaissonScene::accumulate(double dt) {
   const bool in_window =
       next_report_ < report_depths_.size() && depth() >= report_depths_[next_report_] - window_;
-  if (in_window && bins_.empty())
+  if (in_window && bins_.empty()) {
     bins_.assign(static_cast<std::size_t>(std::ceil(soil_depth_ / dx_)) + 1, 0.0);
+    stress_bins_.assign(bins_.size(), 0.0);
+    stress_time_.assign(bins_.size(), 0.0);
+  }
   const FaceForces forces = face_forces(dt, in_window);
   const double epwp = epwp_under_blade(nullptr);
   track_field_epwp();
@@ -591,10 +604,33 @@ void CaissonScene::accumulate(double dt) {
   if (in_window) {
     window_sum_.add(forces, epwp, dt);
     window_sum_.add_profile(epwp_along_bevel_normal(), dt);
+    sample_outer_face(dt);
   }
   while (next_report_ < report_depths_.size() &&
          depth() >= report_depths_[next_report_] - kDepthTolerance)
     write_report(report_depths_[next_report_++]);
+}
+
+void CaissonScene::sample_outer_face(double dt) {
+  // The soil's effective stress 3 dx outside the outer face (beyond the wall's truncated
+  // support, which unloads the soil next to it: docs/validation.md, "Earth pressure on a rigid
+  // wall"), from the soil surface down to the tip, first-order MLS of the visible soil.
+  const auto& sys = *system_;
+  const double x_face = tip_x();
+  const auto samples = sph::sample_wall_stress(
+      *sys.soil, sys.grid(), sys.soil_cells(), sys.kernel(), sph::Vec<2>(x_face, soil_depth_ + dx_),
+      sph::Vec<2>(x_face, tip_y()), sph::Vec<2>(1.0, 0.0), 0.5 * dx_, &sys.contact->occluder(),
+      sph::WallStressOptions{sph::WallStressInterpolation::linear, kStressOffset * dx_, 0.3});
+  for (const auto& sample : samples) {
+    const double d = soil_depth_ - sample.point[1];
+    if (d < 0)
+      continue;
+    const auto b = static_cast<std::size_t>(d / dx_);
+    if (b < stress_bins_.size()) {
+      stress_bins_[b] = std::fma(sample.normal_pressure, dt, stress_bins_[b]);
+      stress_time_[b] += dt;
+    }
+  }
 }
 
 void CaissonScene::track_field_epwp() {
@@ -681,6 +717,8 @@ void CaissonScene::write_report(double target) {
   epwp_under_blade(&r.epwp_max);
   const double k0 = soil_.initial_k0();
   r.peak_pressure = -std::numeric_limits<double>::infinity();
+  r.peak_stress = NAN;
+  r.peak_stress_depth = NAN;
   for (std::size_t b = 0; b < bins_.size(); ++b) {
     const double d = (static_cast<double>(b) + 0.5) * dx_;
     if (d > r.actual_depth)
@@ -688,6 +726,13 @@ void CaissonScene::write_report(double target) {
     const double p = bins_[b] / (t * dx_);
     r.bin_depth.push_back(d);
     r.pressure.push_back(p);
+    const double ps =
+        b < stress_time_.size() && stress_time_[b] > 0 ? stress_bins_[b] / stress_time_[b] : NAN;
+    r.stress_pressure.push_back(ps);
+    if (std::isfinite(ps) && !(ps <= r.peak_stress)) {
+      r.peak_stress = ps;
+      r.peak_stress_depth = d;
+    }
     r.k0_reference.push_back(k0 * buoyant_vertical_stress(*system_, soil_depth_, d));
     if (p > r.peak_pressure) {
       r.peak_pressure = p;
@@ -731,6 +776,8 @@ void CaissonScene::write_report(double target) {
   reports_.push_back(std::move(r));
   window_sum_.clear();
   bins_.clear();
+  stress_bins_.clear();
+  stress_time_.clear();
 }
 
 void CaissonScene::add_paper_comparison(Json& summary) const {
@@ -767,6 +814,8 @@ void CaissonScene::save_state(StateArchive& a) const {
   row_.save(a, "scene.row.");
   window_sum_.save(a, "scene.window_sum.");
   a.put("scene.bins", bins_);
+  a.put("scene.stress_bins", stress_bins_);
+  a.put("scene.stress_time", stress_time_);
   save_table(a, "scene.resistance.", kResistanceColumns, resistance_rows_);
   a.put_count("scene.reports", static_cast<long>(reports_.size()));
   for (std::size_t k = 0; k < reports_.size(); ++k)
@@ -776,13 +825,13 @@ void CaissonScene::save_state(StateArchive& a) const {
 
 void CaissonScene::load_state(const StateArchive& a) {
   if (!a.has("scene.state_version") || a.real("scene.state_version") != kStateVersion)
-    throw InputError(
-        "Restart: the checkpoint holds the caisson scene's state in layout " +
-        (a.has("scene.state_version") ? format_real(a.real("scene.state_version"))
-                                      : std::string("1 (values in a fixed order)")) +
-        "; this program reads layout " + format_real(kStateVersion) +
-        " (3: with the water level and the bevel-normal EPWP).  Continue it with the program "
-        "that wrote it, or start the run again.");
+    throw InputError("Restart: the checkpoint holds the caisson scene's state in layout " +
+                     (a.has("scene.state_version") ? format_real(a.real("scene.state_version"))
+                                                   : std::string("1 (values in a fixed order)")) +
+                     "; this program reads layout " + format_real(kStateVersion) +
+                     " (3: with the water level and the bevel-normal EPWP; 4: the sidewall stress "
+                     "measure).  Continue it with the program "
+                     "that wrote it, or start the run again.");
   next_report_ = a.size_count("scene.next_report");
   initial_soil_ = a.size_count("scene.initial_soil");
   out_water_.count = a.size_count("scene.out_water");
@@ -799,6 +848,8 @@ void CaissonScene::load_state(const StateArchive& a) {
   row_.load(a, "scene.row.");
   window_sum_.load(a, "scene.window_sum.");
   bins_ = a.array("scene.bins");
+  stress_bins_ = a.array("scene.stress_bins");
+  stress_time_ = a.array("scene.stress_time");
   resistance_rows_ = load_table(a, "scene.resistance.", kResistanceColumns);
   reports_.assign(a.size_count("scene.reports"), Report());
   for (std::size_t k = 0; k < reports_.size(); ++k)

@@ -139,9 +139,12 @@ void write_resistance_csv(const std::string& path, const std::vector<ResistanceR
 void write_report_files(const std::string& out_dir, const Report& rep) {
   const std::string tag = depth_tag(rep.depth);
   std::ofstream f(out_dir + "/sidewall_pressure_" + tag + ".csv");
-  f << "depth,effective_pressure,k0_reference\n";
+  // effective_pressure: the contact reactions on the outer face; stress_pressure: the soil's
+  // effective stress 3 dx outside it (sph::sample_wall_stress; NaN: no sample in the window)
+  f << "depth,effective_pressure,stress_pressure,k0_reference\n";
   for (std::size_t k = 0; k < rep.bin_depth.size(); ++k)
     f << format_real(rep.bin_depth[k]) << "," << format_real(rep.pressure[k]) << ","
+      << format_real(k < rep.stress_pressure.size() ? rep.stress_pressure[k] : NAN) << ","
       << format_real(rep.k0_reference[k]) << "\n";
   if (!rep.sections.empty()) {
     std::ofstream h(out_dir + "/wall_sections_" + tag + ".csv");
@@ -177,6 +180,8 @@ void add_report_summary(Json& r, const Report& rep, const std::vector<Resistance
   r["water_level"] = rep.water_level;
   r["peak_sidewall_pressure"] = rep.peak_pressure;
   r["peak_sidewall_depth"] = rep.peak_depth;
+  r["peak_sidewall_stress"] = rep.peak_stress;
+  r["peak_sidewall_stress_depth"] = rep.peak_stress_depth;
   r["total_resistance"] = rep.total;
   r["outer_friction"] = rep.outer;
   r["inner_friction"] = rep.inner;

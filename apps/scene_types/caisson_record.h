@@ -82,12 +82,16 @@ struct Report {
   double epwp_max = 0;             ///< largest EPWP in the box under the blade at the report [Pa]
   double peak_pressure = 0;        ///< largest sidewall effective pressure [Pa]
   double peak_depth = 0;           ///< its depth [m]
+  double peak_stress = 0;          ///< largest sidewall pressure of the stress measure [Pa]
+  double peak_stress_depth = 0;    ///< its depth [m]
   double water_level = 0;          ///< the free water level the EPWP is referred to [m]
   double normal_peak = 0;          ///< largest EPWP of the bevel-normal profile [Pa]
   double normal_peak_distance = 0; ///< its distance from the bevel's midpoint [m]
   double total = 0, outer = 0, inner = 0, blade = 0;     ///< resistances over the window [N/m]
   std::vector<double> bin_depth, pressure, k0_reference; ///< sidewall pressure profile
-  std::vector<double> x, y, pwp, epwp, p_hydrostatic;    ///< every water particle
+  /// the same bins from the soil's stress 3 dx outside the face (NaN: no sample) [Pa]
+  std::vector<double> stress_pressure;
+  std::vector<double> x, y, pwp, epwp, p_hydrostatic; ///< every water particle
   /// the time-averaged EPWP along the bevel normal: distance from the bevel's midpoint, world
   /// position, EPWP [m, m, m, Pa]
   std::vector<double> normal_distance, normal_x, normal_y, normal_epwp;
@@ -106,6 +110,8 @@ struct Report {
     f("epwp_max", epwp_max);
     f("peak_pressure", peak_pressure);
     f("peak_depth", peak_depth);
+    f("peak_stress", peak_stress);
+    f("peak_stress_depth", peak_stress_depth);
     f("water_level", water_level);
     f("normal_peak", normal_peak);
     f("normal_peak_distance", normal_peak_distance);
@@ -119,6 +125,7 @@ struct Report {
     f("bin_depth", bin_depth);
     f("pressure", pressure);
     f("k0_reference", k0_reference);
+    f("stress_pressure", stress_pressure);
     f("x", x);
     f("y", y);
     f("pwp", pwp);

@@ -32,9 +32,13 @@ files = sorted(glob.glob(os.path.join(d, "sidewall_pressure_d*m.csv")), key=tag_
 profiles = [(tag_depth(f), c) for f, c in ((f, read_csv(f)) for f in files) if c and c["depth"]]
 if profiles:
     fig, ax = plt.subplots(figsize=(5.5, 6))
-    for depth, c in profiles:
-        ax.plot([p / 1e3 for p in c["effective_pressure"]], c["depth"], "o-",
-                label="SPH, blade at %g m" % depth)
+    for k, (depth, c) in enumerate(profiles):
+        colour = "C%d" % k
+        ax.plot([p / 1e3 for p in c["effective_pressure"]], c["depth"], "o-", color=colour,
+                alpha=0.5, label="contact reactions, blade at %g m" % depth)
+        if "stress_pressure" in c:
+            ax.plot([p / 1e3 for p in c["stress_pressure"]], c["depth"], "s-", color=colour,
+                    label="soil stress 3 dx out, blade at %g m" % depth)
     deepest = max(profiles, key=lambda dc: max(dc[1]["depth"]))[1]
     # from the surface, where sigma'_v = 0, so that a one-bin profile still shows the line
     ax.plot([0.0] + [p / 1e3 for p in deepest["k0_reference"]], [0.0] + deepest["depth"], ":",
