@@ -310,8 +310,9 @@ private:
   /// The free water level in Caisson/water_level_band as it is now (sph::free_water_level, the
   /// tank floor y = 0 as the bottom), the water model's hydrostatic reference from this step on.
   void update_water_level() {
+    const auto band = level_band();
     system_->water_model->set_reference_level(
-        sph::free_water_level(*system_->water, level_band()[0], level_band()[1], dx_, 0.0));
+        sph::free_water_level(*system_->water, band[0], band[1], dx_, 0.0));
   }
   /// Caisson/water_level_band, or when it is empty the default: from a fifth of the way from
   /// the outer face to the far wall, to 4 dx short of the far wall.
@@ -673,9 +674,9 @@ std::vector<double> CaissonScene::epwp_along_bevel_normal() const {
     const sph::Vec<2> x(p[1], p[2]);
     double num = 0, den = 0;
     sph::for_each_neighbour(sys.grid(), sys.water_cells(), x, kernel.support2(),
-                            [&](int ja, const sph::Vec<2>& xa, double r2) {
+                            [&](int ja, const sph::Vec<2>&, double r2) {
                               const auto a = static_cast<std::size_t>(ja);
-                              if (occluder.blocked(x, sph::Vec<2>(x - xa)))
+                              if (occluder.blocked(x, w.x[a]))
                                 return;
                               const double wv = w.m[a] / w.rho[a] * kernel.w(std::sqrt(r2));
                               num += wv * w.epwp[a];

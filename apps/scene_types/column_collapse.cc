@@ -159,20 +159,25 @@ private:
     return xmax + 0.5 * dx_;
   }
 
+  /// The soil's SPH volume fraction at x, sum_j (m_j / rho_j) W(|x - x_j|).
+  double volume_fraction(const sph::Vec<2>& x) const {
+    const auto& s = *system_->soil;
+    const auto& k = system_->kernel();
+    double sum = 0;
+    sph::for_each_neighbour(system_->grid(), system_->soil_cells(), x, k.support2(),
+                            [&](int j, const sph::Vec<2>&, double r2) {
+                              const auto b = static_cast<std::size_t>(j);
+                              sum += s.m[b] / s.rho[b] * k.w(std::sqrt(r2));
+                            });
+    return sum;
+  }
+
   /// The toe of the deposit at the height z above the floor: the furthest point on the line
   /// y = z where the soil's SPH volume fraction reaches 0.5 (a gauge, as the dam break's
   /// front); isolated particles strung out ahead of the toe do not count.
   double runout_at(double z) const {
-    const auto& s = *system_->soil;
-    const auto& k = system_->kernel();
-    for (double x = runout_particle() + k.h(); x > 0; x -= 0.1 * dx_) {
-      double sum = 0;
-      sph::for_each_neighbour(system_->grid(), system_->soil_cells(), sph::Vec<2>(x, z),
-                              k.support2(), [&](int j, const sph::Vec<2>&, double r2) {
-                                const auto b = static_cast<std::size_t>(j);
-                                sum += s.m[b] / s.rho[b] * k.w(std::sqrt(r2));
-                              });
-      if (sum >= 0.5)
+    for (double x = runout_particle() + system_->kernel().h(); x > 0; x -= 0.1 * dx_) {
+      if (volume_fraction(sph::Vec<2>(x, z)) >= 0.5)
         return x;
     }
     return 0.0;
@@ -187,16 +192,8 @@ private:
   /// The deposit's surface height at x: the highest y at which the volume fraction reaches
   /// 0.5 (scanned down from 1.2 H0 in steps of dx/10), 0 if none.
   double surface_height(double x) const {
-    const auto& s = *system_->soil;
-    const auto& k = system_->kernel();
     for (double y = 1.2 * height_; y > 0; y -= 0.1 * dx_) {
-      double sum = 0;
-      sph::for_each_neighbour(system_->grid(), system_->soil_cells(), sph::Vec<2>(x, y),
-                              k.support2(), [&](int j, const sph::Vec<2>&, double r2) {
-                                const auto b = static_cast<std::size_t>(j);
-                                sum += s.m[b] / s.rho[b] * k.w(std::sqrt(r2));
-                              });
-      if (sum >= 0.5)
+      if (volume_fraction(sph::Vec<2>(x, y)) >= 0.5)
         return y;
     }
     return 0.0;

@@ -155,18 +155,7 @@ public:
                 {"shepard", sph::WallStressInterpolation::shepard}},
                "Interpolation of the soil stress at the wall face (sph/soil/wall_stress.h)");
     }
-    {
-      Section s(v, "Soil");
-      soil_.declare(v);
-    }
-    {
-      Section s(v, "Water");
-      water_.declare(v);
-    }
-    {
-      Section s(v, "Mixture");
-      mixture_.declare(v);
-    }
+    declare_saturated(v, soil_, water_, mixture_);
     {
       Section s(v, "Contact");
       contact_.declare(v);
@@ -181,9 +170,8 @@ public:
     if (length_ < height_)
       throw_out_of_range("EarthPressure/length", length_, Range::at_least(height_), "m",
                          "the failure wedges reach beyond H from the wall");
-    if (saturated_ && soil_.porosity <= 0)
-      throw_out_of_range("Soil/porosity", soil_.porosity, Range::open(0, 1), "-",
-                         "a saturated soil needs pores");
+    if (saturated_)
+      check_saturated_soil(soil_, mixture_);
   }
 
   double end_time() const override {
