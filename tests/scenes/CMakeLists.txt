@@ -208,6 +208,11 @@ caisson_scene_test(caisson_small caisson.prm
   SET ${CAISSON_SMALL_RUN}
   CHECK --expect "removed_soil_particles > 10" --expect "excavation_momentum_error < 1e-6"
         --expect "reports.d6.5m.blade_resistance > 0" --expect "reports.d4m.epwp_blade > 0"
+        # the sidewall stress measure and the bevel-normal profile are sampled (not NaN); the
+        # water level stays within 0.5 m of the soil surface (48 m): the wall's 23 m^2 spread
+        # over the 47 m outside it would raise it by 0.5 m at most (measured 48.013 m)
+        --expect "reports.d6.5m.peak_sidewall_stress > 0" --expect "reports.d6.5m.epwp_normal_peak > 0"
+        --expect "reports.d6.5m.water_level > 47.5" --expect "reports.d6.5m.water_level < 48.5"
         --columns depth,total_resistance,epwp_blade,soil_particles
         --png caisson_sidewall_pressure.png --png caisson_resistance.png
         --png caisson_epwp_depth.png
