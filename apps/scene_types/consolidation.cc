@@ -8,7 +8,15 @@
 /// Z = z/H from the drained top, T_v = c_v t / H^2.  The soil is kept elastic (a cohesion far
 /// above the stresses), as Terzaghi's theory assumes.  The excess pore pressure is the soil
 /// particles' interpolated pore pressure less the hydrostatic one.
+///
+/// u0 is that of the load the column carries, q_c: the mean over the soil particles of the
+/// total vertical stress change (effective stress change plus excess pore pressure), measured
+/// once the surcharge is on (twice the ramp time), not the applied q.  The surcharge acts on the
+/// top row, whose support is one-sided: the column's interior then carries more than q
+/// (q_c / q = 1.096 with 20 rows at h = 1.41 dx; summary `load_carried_over_applied`), an error
+/// of the load's application that is reported, not of the consolidation that is checked.
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 
@@ -94,6 +102,13 @@ public:
     s.a_ext.assign(s.size(), sph::Vec<2>::Zero());
     initialise_saturated(sys, dx_, height_, soil_.initial_k0());
     drag_limit_ = sys.mixture->relaxation_time();
+    // The initial vertical effective stress by particle id (the arrays are reordered).
+    std::int64_t max_id = 0;
+    for (std::size_t i = 0; i < s.size(); ++i)
+      max_id = std::max(max_id, s.id[i]);
+    sigma_yy0_.assign(static_cast<std::size_t>(max_id + 1), 0.0);
+    for (std::size_t i = 0; i < s.size(); ++i)
+      sigma_yy0_[static_cast<std::size_t>(s.id[i])] = s.stress[i](1, 1);
   }
 
   sph::TimeStepChoice step() override {
@@ -117,6 +132,12 @@ public:
     double u_sum = 0;
     for (std::size_t i = 0; i < s.size(); ++i)
       u_sum += s.epwp[i];
+    // The carried load, once the surcharge is on (twice the ramp time); u0 from it thereafter.
+    if (system_->time() >= 2 * ramp_) {
+      load_carried_end_ = load_carried();
+      if (load_carried_ <= 0)
+        load_carried_ = load_carried_end_;
+    }
     const double u_mean = s.size() ? u_sum / static_cast<double>(s.size()) / u0() : 0.0;
     // Isochrones at the requested time factors (first sample at or after each).
     while (next_compare_ < compare_at_.size() && tv >= compare_at_[next_compare_] * (1 - 1e-9)) {
@@ -140,6 +161,8 @@ public:
   void finish(const std::string& out_dir, Json& summary) override {
     summary["c_v"] = cv();
     summary["u0"] = u0();
+    summary["load_carried_over_applied"] = load_carried_ / load_;
+    summary["load_carried_end_over_applied"] = load_carried_end_ / load_;
     summary["m_v"] = mv();
     summary["explicit_drag_limit"] = drag_limit_;
     summary["dt_over_drag_limit"] = system_->previous_dt() / drag_limit_;
@@ -147,18 +170,23 @@ public:
                            "(validation.md section 2)";
     Json iso = Json::object();
     std::ofstream f(out_dir + "/isochrones.csv");
-    f << "T_v_target,T_v,z_over_H,u_over_u0,u_over_u0_reference\n";
+    f << "T_v_target,T_v,z_over_H,u_over_u0,u_over_u0_reference,u_share,u_share_reference\n";
     double worst = 0;
     for (const auto& p : profiles_) {
-      double num = 0;
+      double num = 0, split = 0;
       for (std::size_t k = 0; k < p.z.size(); ++k) {
         const double ref = reference::terzaghi_u(p.z[k], p.tv);
         num += (p.u[k] - ref) * (p.u[k] - ref);
+        // the undrained split over the middle half of the column (z/H in [0.25, 0.75])
+        if (p.z[k] >= 0.25 && p.z[k] <= 0.75)
+          split = std::max(split, std::abs(p.share[k] / p.share_ref[k] - 1.0));
         f << format_real(p.target) << "," << format_real(p.tv) << "," << format_real(p.z[k]) << ","
-          << format_real(p.u[k]) << "," << format_real(ref) << "\n";
+          << format_real(p.u[k]) << "," << format_real(ref) << "," << format_real(p.share[k]) << ","
+          << format_real(p.share_ref[k]) << "\n";
       }
       const double l2 = p.z.empty() ? NAN : std::sqrt(num / static_cast<double>(p.z.size()));
       summary["errors"]["u_l2_Tv_" + format_real(p.target)] = l2;
+      summary["errors"]["split_rel_max_Tv_" + format_real(p.target)] = split;
       worst = std::max(worst, l2);
     }
     summary["errors"]["u_l2_max"] = worst;
@@ -178,6 +206,10 @@ private:
   struct Profile {
     double target, tv;
     std::vector<double> z, u; ///< z/H from the top, u/u0, one value per row
+    /// the pore water's share of the row's total vertical stress change, u / (dsigma'_v + u),
+    /// and the undrained one of the tangent moduli, 1 / (1 + n M / K_f(z)) with the Tait
+    /// K_f = gamma (p_h(z) + B) at the row's hydrostatic pressure
+    std::vector<double> share, share_ref;
   };
 
   double mv() const {
@@ -193,25 +225,50 @@ private:
     return mixture_.hydraulic_conductivity /
            (water_.reference_density * gravity_ * (mv() + n_beta()));
   }
-  double u0() const { return load_ * mv() / (mv() + n_beta()); }
+  /// u0 of the carried load q_c once it is measured, of the applied q before.
+  double u0() const {
+    return (load_carried_ > 0 ? load_carried_ : load_) * mv() / (mv() + n_beta());
+  }
+
+  /// Mean total vertical stress change of the soil column: compression of the effective stress
+  /// since t = 0 plus the excess pore pressure [Pa].
+  double load_carried() const {
+    const auto& s = *system_->soil;
+    double sum = 0;
+    for (std::size_t i = 0; i < s.size(); ++i)
+      sum += sigma_yy0_[static_cast<std::size_t>(s.id[i])] - s.stress[i](1, 1) + s.epwp[i];
+    return s.size() ? sum / static_cast<double>(s.size()) : 0.0;
+  }
 
   /// Row-averaged u/u0 of the soil at the current state.
   void record_profile(double target, double tv) {
     const auto& s = *system_->soil;
     const int rows = static_cast<int>(std::lround(height_ / dx_));
-    std::vector<double> sum(static_cast<std::size_t>(rows), 0.0);
-    std::vector<int> count(static_cast<std::size_t>(rows), 0);
+    const auto nr = static_cast<std::size_t>(rows);
+    std::vector<double> sum(nr, 0.0), total(nr, 0.0), p_h(nr, 0.0);
+    std::vector<int> count(nr, 0);
+    const auto& model = *system_->water_model;
     for (std::size_t i = 0; i < s.size(); ++i) {
-      const int r = std::clamp(static_cast<int>(std::floor(s.x0[i][1] / dx_)), 0, rows - 1);
-      sum[static_cast<std::size_t>(r)] += s.epwp[i];
-      ++count[static_cast<std::size_t>(r)];
+      const auto r = static_cast<std::size_t>(
+          std::clamp(static_cast<int>(std::floor(s.x0[i][1] / dx_)), 0, rows - 1));
+      sum[r] += s.epwp[i];
+      total[r] += sigma_yy0_[static_cast<std::size_t>(s.id[i])] - s.stress[i](1, 1) + s.epwp[i];
+      p_h[r] += model.hydrostatic_pressure(s.x[i]);
+      ++count[r];
     }
-    Profile p{target, tv, {}, {}};
-    for (int r = rows - 1; r >= 0; --r)
-      if (count[static_cast<std::size_t>(r)] > 0) {
-        p.z.push_back((height_ - (r + 0.5) * dx_) / height_);
-        p.u.push_back(sum[static_cast<std::size_t>(r)] / count[static_cast<std::size_t>(r)] / u0());
-      }
+    const double gamma = model.eos().gamma(), b = model.eos().b();
+    const double n_m = soil_.porosity / mv();
+    Profile p{target, tv, {}, {}, {}, {}};
+    for (int ri = rows - 1; ri >= 0; --ri) {
+      const auto r = static_cast<std::size_t>(ri);
+      if (count[r] == 0)
+        continue;
+      p.z.push_back((height_ - (ri + 0.5) * dx_) / height_);
+      p.u.push_back(sum[r] / count[r] / u0());
+      p.share.push_back(total[r] != 0 ? sum[r] / total[r] : NAN);
+      const double k_f = gamma * (p_h[r] / count[r] + b);
+      p.share_ref.push_back(1.0 / (1.0 + n_m / k_f));
+    }
     profiles_.push_back(p);
   }
 
@@ -225,6 +282,9 @@ private:
   std::size_t next_compare_ = 0;
   std::vector<Profile> profiles_;
   std::vector<double> u_t_, u_measured_;
+  std::vector<double> sigma_yy0_; ///< initial vertical effective stress by particle id [Pa]
+  double load_carried_ = 0;       ///< q_c, measured at twice the ramp time [Pa]
+  double load_carried_end_ = 0;   ///< the carried load at the last sample [Pa]
   double drag_limit_ = 0;
 };
 

@@ -69,9 +69,16 @@ void extrapolate_water_to_walls(WallPhase<dim>& walls, const WaterPhase<dim>& wa
         model.parameters().hydrostatic_split ? p - model.hydrostatic_pressure(walls.x[w]) : p;
     walls.p_rho2[w] = p_pair / (rho_i * rho_i);
     walls.c[w] = eos.sound_speed(rho_i);
-    walls.v_visc[w] = walls.slip[w] == static_cast<char>(WallSlip::no_slip)
-                          ? Vec<dim>(2.0 * walls.v_wall[w] - v_tilde)
-                          : v_tilde;
+    const bool no_slip = walls.slip[w] == static_cast<char>(WallSlip::no_slip);
+    walls.v_visc[w] = no_slip ? Vec<dim>(2.0 * walls.v_wall[w] - v_tilde) : v_tilde;
+    // The continuity equation: a slip wall's dummies slide with the water beside them (only the
+    // normal motion is the wall's).  With the wall's own velocity there, the dummies' share of
+    // the divergence of a flow along the wall was missing: a column four particles wide between
+    // free-slip walls, compressed undrained, got 13% less density change than its strain, and
+    // its pore pressure was low by as much (docs/validation.md).
+    const Vec<dim>& n_w = walls.normal[w];
+    walls.v_cont[w] =
+        no_slip ? walls.v_wall[w] : Vec<dim>(v_tilde - (v_tilde - walls.v_wall[w]).dot(n_w) * n_w);
   }
 }
 

@@ -59,6 +59,9 @@ struct WallPhase {
   std::vector<double> p_rho2;   ///< p / rho^2 of the pair sum (p - p_h with the split)
   std::vector<double> c;        ///< speed of sound [m/s]
   std::vector<Vec<dim>> v_visc; ///< velocity seen by the viscous terms [m/s]
+  /// velocity seen by the water's continuity equation [m/s]: the wall's own at a no-slip wall;
+  /// elsewhere the water's extrapolated tangential velocity with the wall's normal one
+  std::vector<Vec<dim>> v_cont;
   // ---- extrapolated from the soil every step (sph/soil/soil.h) ----
   std::vector<Tensor3> soil_stress; ///< effective stress [Pa]
   std::vector<double> soil_rho;     ///< soil density [kg/m^3]
@@ -85,6 +88,7 @@ struct WallPhase {
     p_rho2.resize(n, 0.0);
     c.resize(n, 0.0);
     v_visc.resize(n, Vec<dim>::Zero());
+    v_cont.resize(n, Vec<dim>::Zero());
     const std::size_t s = soil ? size() : 0;
     soil_stress.resize(s, Tensor3::Zero());
     soil_rho.resize(s, 0.0);
@@ -105,6 +109,7 @@ struct WallPhase {
     f("p_over_rho2", p_rho2, kScratch);
     f("sound_speed", c, kScratch);
     f("velocity", v_visc, kOutput);
+    f("continuity_velocity", v_cont, kScratch);
     f("soil_stress", soil_stress, kOutput);
     f("soil_density", soil_rho, kScratch);
     f("soil_velocity", soil_v, kScratch);

@@ -254,11 +254,11 @@ RateStatistics WaterModel<dim>::compute_rates(WaterPhase<dim>& w, const CellGrid
                              const double f = kernel.f(std::sqrt(r2));
                              const double mb = wl.m[b];
                              const double rhob = wl.rho[b];
-                             // continuity with the wall's own velocity; the wall stands for the
-                             // mixture next to it, of the particle's own porosity
-                             drho += na * mb * (va - wl.v_wall[b]).dot(xab) * f;
+                             // continuity with the dummies' velocity (v_cont); the wall stands for
+                             // the mixture next to it, of the particle's own porosity
+                             drho += na * mb * (va - wl.v_cont[b]).dot(xab) * f;
                              if (near_a) {
-                               div += wl.volume[b] * (va - wl.v_wall[b]).dot(Lc * (f * xab));
+                               div += wl.volume[b] * (va - wl.v_cont[b]).dot(Lc * (f * xab));
                                support += wl.volume[b] * kernel.w(std::sqrt(r2));
                              }
                              const Vec<dim> vab = va - wl.v_visc[b];

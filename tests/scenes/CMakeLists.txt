@@ -152,14 +152,34 @@ caisson_scene_test(saturated_column saturated_column.prm
   CHECK --expect "errors.pwp_rel_l2 < 0.03" --expect "errors.sigma_v_rel_l2 < 0.03"
         --expect "errors.sigma_h_rel_l2 < 0.03" --columns pwp_error,sigma_v_error
         --png saturated_column.png)
-# Terzaghi consolidation, 20 rows, to T_v = 0.2: u(z)/u0 against the series, L2 in units of
-# u0, bound 0.1 (measured 0.035, 0.047, 0.079 at T_v = 0.05, 0.1, 0.2).
+# Terzaghi consolidation, 20 rows, to T_v = 0.2: u(z)/u0 (u0 of the carried load) against the
+# series, L2 in units of u0, bound 0.1 (measured 0.035, 0.050, 0.079 at T_v = 0.05, 0.1, 0.2);
+# the carried load within 10% of the applied one (measured 1.046).
 caisson_scene_test(consolidation consolidation.prm
   SET Consolidation/end_time_factor=0.2 "Consolidation/compare_at=0.05,0.1,0.2"
       Output/particle_interval=1
   CHECK --expect "errors.u_l2_Tv_0.05 < 0.1" --expect "errors.u_l2_Tv_0.1 < 0.1"
         --expect "errors.u_l2_Tv_0.2 < 0.1" --expect "errors.U_l2 < 0.1"
+        --expect "load_carried_over_applied < 1.1" --expect "load_carried_over_applied > 0.9"
         --columns T_v,U,U_reference --png consolidation.png)
+# The undrained oedometric split with the caisson's numerics (issue 13, items 5b and 5c;
+# validation.md): k = 1e-9 m/s, loaded over 0.1 s, held to 0.47 s; per row the pore water's share
+# of the total vertical stress change against 1 / (1 + n M / K_f(z)) with the Tait tangent K_f at
+# the row's hydrostatic pressure, over the middle half of the column, bound 5% (measured 0.57%
+# with 40 rows at c_f = 30 m/s, 1.1% with 20 rows at 1480 m/s; 13% low before the slip-wall
+# continuity fix).
+set(UNDRAINED_CAISSON_NUMERICS Soil/youngs_modulus=45e6 Soil/porosity=0.422
+    Water/gradient_correction=false Water/hydrostatic_split=true Mixture/pore_water_diffusion=0
+    Kernel/smoothing_ratio=1.41 Mixture/hydraulic_conductivity=1e-9 Output/plots=false
+    Output/particle_interval=0)
+caisson_scene_test(undrained_split_cf30 consolidation.prm
+  SET ${UNDRAINED_CAISSON_NUMERICS} Water/sound_speed=30 Consolidation/dx=0.025
+      Consolidation/end_time_factor=1e-7 "Consolidation/compare_at=1e-7"
+  CHECK --expect "errors.split_rel_max_Tv_1e-07 < 0.05")
+caisson_scene_test(undrained_split_cf1480 consolidation.prm
+  SET ${UNDRAINED_CAISSON_NUMERICS} Water/sound_speed=1480
+      Consolidation/end_time_factor=3e-6 "Consolidation/compare_at=3e-6"
+  CHECK --expect "errors.split_rel_max_Tv_3e-06 < 0.05")
 # The ends of the permeability range at the automatic step: k = 1e-2 m/s (weak drag) and
 # 1e-9 m/s (the drag relaxation time 2e-10 s, 6e5 times below the acoustic step).
 caisson_scene_test(stability_permeability_high consolidation.prm

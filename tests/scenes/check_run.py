@@ -60,7 +60,7 @@ def main():
         fails.append("parameters.prm has no entries")
 
     for e in a.expect:
-        m = re.match(r"\s*([\w.:]+)\s*(<=|>=|<|>)\s*([-+0-9.eE]+)\s*$", e)
+        m = re.match(r"\s*([\w.:+-]+)\s*(<=|>=|<|>)\s*([-+0-9.eE]+)\s*$", e)
         if not m:
             sys.exit("bad --expect '%s'" % e)
         key, op, bound = m.group(1), m.group(2), float(m.group(3))
