@@ -436,11 +436,11 @@ std::string run_time_loop(Scene& scene, RunOutputs& outputs, LoopState& loop, bo
       outputs.sample(loop.last, wall_total());
       outputs.write_particles();
     }
-    while (sys.time() < end - t_eps) {
+    while (sys.time() < end - t_eps && !scene.finished()) {
       loop.last = scene.step();
       loop.stats.add(loop.last);
       const double t = sys.time();
-      const bool at_end = t >= end - t_eps;
+      const bool at_end = t >= end - t_eps || scene.finished();
       if (loop.samples.due(t, at_end, t_eps))
         outputs.sample(loop.last, wall_total());
       if (loop.particles.due(t, at_end, t_eps))

@@ -52,6 +52,9 @@ public:
   virtual sph::TimeStepChoice step();
   /// Simulated end time [s].
   virtual double end_time() const = 0;
+  /// Whether the run ends now, before end_time() (e.g. a free caisson that has reached its final
+  /// depth); the time loop asks after every step.
+  virtual bool finished() const { return false; }
   /// The output settings.
   virtual const OutputParameters& output() const = 0;
 

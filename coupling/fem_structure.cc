@@ -32,6 +32,7 @@ struct FemStructure::Impl {
   std::unique_ptr<FeWall> wall;
 
   std::size_t tip_vertex = 0; ///< polyline vertex at the blade tip (x_outer, 0)
+  double gravity = 0;         ///< g of the wall's self-weight, -Structure/gravity[1] [m/s^2]
   std::vector<double> section_heights;
   long n_outputs = 0;
   CsvWriter sections_csv;
@@ -55,6 +56,7 @@ FemStructure::FemStructure(const FemStructureParameters& parameters,
   check_positive("FemStructure", "particle_spacing", particle_spacing);
   impl_ = std::make_unique<Impl>(parameters, geometry);
   Impl& d = *impl_;
+  d.gravity = elastic.gravity.size() > 1 ? -elastic.gravity[1] : 0.0;
   fem::make_caisson_wall(d.triangulation, geometry);
   d.elastic = std::make_unique<fem::ElasticStructure<2>>(
       d.triangulation, elastic, std::vector<dealii::types::boundary_id>{0, 1, 2, 3});
@@ -118,6 +120,9 @@ void FemStructure::set_contact_forces(const ContactRecords& contacts) {
 
 void FemStructure::advance(const double t, const double dt) {
   Structure::advance(t, dt);
+  // a free frame accelerates: the wall's body force in it is rho (g + a_y) (see the class)
+  if (frame_.parameters().mode == FrameMotionParameters::Mode::free && impl_->gravity != 0)
+    impl_->elastic->set_body_force_scale((impl_->gravity + frame_.acceleration()) / impl_->gravity);
   impl_->wall->advance(frame_.time());
   impl_->update_surface(frame_.motion(), surface_);
 }

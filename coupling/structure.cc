@@ -66,6 +66,27 @@ double caisson_wall_area_below(const fem::CaissonWallGeometry& g, const double y
   return 0.5 * (T + w) * h_b + T * (yc - h_b);
 }
 
+double pressure_uplift(const ContactSurface& surface,
+                       const std::function<double(double x, double y)>& pressure,
+                       const int samples) {
+  if (samples < 1)
+    throw std::invalid_argument("pressure_uplift: samples = " + std::to_string(samples) +
+                                " must be at least 1");
+  double uplift = 0;
+  for (std::size_t k = 0; k < surface.n_segments(); ++k) {
+    const auto a = surface.point(k, 0.0), b = surface.point(k, 1.0);
+    const double length = std::hypot(b[0] - a[0], b[1] - a[1]);
+    const double ny = surface.normals[2 * k + 1];
+    double sum = 0;
+    for (int j = 0; j < samples; ++j) {
+      const double xi = (j + 0.5) / samples;
+      sum += pressure(a[0] + xi * (b[0] - a[0]), a[1] + xi * (b[1] - a[1]));
+    }
+    uplift -= ny * length * sum / samples;
+  }
+  return uplift;
+}
+
 // ---- parameters -------------------------------------------------------------------------------
 
 void FrameMotionParameters::declare(ParameterVisitor& v) {
@@ -94,10 +115,15 @@ void FrameMotionParameters::declare(ParameterVisitor& v) {
   v.real("jacking_force", jacking_force, "N/m", Range::any(),
          "free mode: force of the jacks (or ballast) on the frame, downward positive");
   v.choice("buoyancy", buoyancy,
-           {{"contact", Buoyancy::contact}, {"hydrostatic", Buoyancy::hydrostatic}},
+           {{"contact", Buoyancy::contact},
+            {"hydrostatic", Buoyancy::hydrostatic},
+            {"given", Buoyancy::given}},
            "free mode: buoyancy already in the water particles' contact forces (contact: "
-           "nothing added) or water_density g times the wall area below water_level "
-           "(hydrostatic: for runs without water particles)");
+           "nothing added), water_density g times the wall area below water_level "
+           "(hydrostatic: for runs without water particles), or set by the scene at every step "
+           "(given: the caisson scene with Water/hydrostatic_split = true, whose water contacts "
+           "carry only the excess pore pressure; it integrates the water model's hydrostatic "
+           "pressure over the submerged outline)");
   v.real("water_level", water_level, "m", Range::any(),
          "hydrostatic buoyancy: world y of the water surface");
   v.real("water_density", water_density, "kg/m^3", Range::positive(),
@@ -297,7 +323,16 @@ std::array<double, 2> FrameMotion::tip_position() const {
   return {motion_.centre[0] + motion_.translation[0], motion_.centre[1] + motion_.translation[1]};
 }
 
+void FrameMotion::set_buoyancy(const double force) {
+  if (!std::isfinite(force))
+    throw std::invalid_argument("FrameMotion::set_buoyancy: the force " + format_real(force) +
+                                " is not finite");
+  given_buoyancy_ = force;
+}
+
 double FrameMotion::buoyancy_force() const {
+  if (parameters_.buoyancy == FrameMotionParameters::Buoyancy::given)
+    return given_buoyancy_;
   if (parameters_.buoyancy != FrameMotionParameters::Buoyancy::hydrostatic)
     return 0.0;
   const double submerged_height = parameters_.water_level - tip_position()[1];
@@ -317,6 +352,7 @@ void FrameMotion::advance(const double t, const double dt, const double contact_
                            format_real(contact_force_y) + ") at t = " + format_real(t) + " s");
   if (free_) {
     const double a = (contact_force_y + applied_force_y()) / parameters_.mass_per_length;
+    acceleration_ = a;
     const double v_new = velocity_ + a * dt;
     displacement_ += 0.5 * dt * (velocity_ + v_new);
     velocity_ = v_new;
@@ -332,12 +368,20 @@ void FrameMotion::save_state(StateArchive& archive, const std::string& prefix) c
   archive.put(prefix + "frame_time", time_);
   archive.put(prefix + "frame_displacement", displacement_);
   archive.put(prefix + "frame_velocity", velocity_);
+  archive.put(prefix + "frame_buoyancy", given_buoyancy_);
+  archive.put(prefix + "frame_acceleration", acceleration_);
 }
 
 void FrameMotion::load_state(const StateArchive& archive, const std::string& prefix) {
   time_ = archive.real(prefix + "frame_time");
   displacement_ = archive.real(prefix + "frame_displacement");
   velocity_ = archive.real(prefix + "frame_velocity");
+  // checkpoints written before the given buoyancy have none (0 until the scene sets it)
+  given_buoyancy_ =
+      archive.has(prefix + "frame_buoyancy") ? archive.real(prefix + "frame_buoyancy") : 0.0;
+  acceleration_ = archive.has(prefix + "frame_acceleration")
+                      ? archive.real(prefix + "frame_acceleration")
+                      : 0.0;
   update_motion();
 }
 

@@ -27,6 +27,7 @@
 
 #include <array>
 #include <cstddef>
+#include <functional>
 #include <memory>
 #include <string>
 #include <utility>
@@ -63,6 +64,14 @@ InterfacePolyline caisson_wall_outline(const fem::CaissonWallGeometry& geometry,
 /// tip_width) y / bevel_height in the blade and the thickness above it.
 double caisson_wall_area_below(const fem::CaissonWallGeometry& geometry, double y);
 
+/// The vertical resultant of a pressure field on `surface` (world frame): the sum over its
+/// segments of -integral p n_y ds, n the outward normal (positive: up, an uplift), each segment by
+/// the composite midpoint rule on `samples` equal parts (the pressure need not be linear).  The
+/// caisson scene's buoyancy of the hydrostatic pore pressure (p = 0 above the water).  Throws
+/// std::invalid_argument unless samples >= 1.
+double pressure_uplift(const ContactSurface& surface,
+                       const std::function<double(double x, double y)>& pressure, int samples);
+
 // ---- parameters -------------------------------------------------------------------------------
 
 /// The rigid motion of the structure frame (section "Structure/Motion"); used by both kinds of
@@ -77,16 +86,19 @@ double caisson_wall_area_below(const fem::CaissonWallGeometry& geometry, double 
 ///
 /// `free`: Newton's law for the vertical motion, M dv/dt = F_contact,y - M g - F_jack + F_b,
 /// with M = mass_per_length, g = gravity, F_jack = jacking_force (downward positive) and the
-/// buoyancy F_b: `contact` (none added: the water particles' contact forces carry it) or
+/// buoyancy F_b: `contact` (none added: the water particles' contact forces carry it),
 /// `hydrostatic` (water_density g times the wall's area below water_level, for runs without
-/// water particles).  The horizontal motion is held (the frame is guided).
+/// water particles) or `given` (the value the caller sets before each advance,
+/// FrameMotion::set_buoyancy: the caisson scene with Water/hydrostatic_split, whose water
+/// contacts carry only the excess pore pressure).  The horizontal motion is held (the frame is
+/// guided).
 struct FrameMotionParameters {
   /// The motion (entry `mode`): "prescribed" or "free".
   enum class Mode { prescribed, free };
   /// Between the schedule's pairs (entry `interpolation`): "constant" or "linear".
   enum class Interpolation { constant, linear };
-  /// The buoyancy in free mode (entry `buoyancy`): "contact" or "hydrostatic".
-  enum class Buoyancy { contact, hydrostatic };
+  /// The buoyancy in free mode (entry `buoyancy`): "contact", "hydrostatic" or "given".
+  enum class Buoyancy { contact, hydrostatic, given };
 
   Mode mode = Mode::prescribed;                          ///< "prescribed" or "free"
   std::string velocity_schedule = "0:-1";                ///< time:velocity pairs [s:m/s]
@@ -97,7 +109,7 @@ struct FrameMotionParameters {
                                              ///< the default wall section (137.52 m^2)
   double gravity = 9.81;                     ///< free mode: g, acting in -y [m/s^2]
   double jacking_force = 0.0;                ///< free mode: F_jack, downward positive [N/m]
-  Buoyancy buoyancy = Buoyancy::contact;     ///< free mode: "contact" or "hydrostatic"
+  Buoyancy buoyancy = Buoyancy::contact;     ///< free mode: "contact", "hydrostatic", "given"
   double water_level = 0.0;                  ///< hydrostatic buoyancy: world y of the water [m]
   double water_density = 1000.0;             ///< hydrostatic buoyancy: rho_f [kg/m^3]
 
@@ -235,13 +247,19 @@ public:
   /// The vertical force on the frame other than contact at the current state, -M g - F_jack +
   /// F_b (whatever the mode, from the free-mode parameters) [N/m].
   double applied_force_y() const;
-  /// The hydrostatic buoyancy rho_f g A_submerged at the current state (0 unless buoyancy is
-  /// "hydrostatic") [N/m].
+  /// The buoyancy added to the frame: hydrostatic, rho_f g A_submerged at the current state;
+  /// given, the last set_buoyancy(); contact, 0 [N/m].
   double buoyancy_force() const;
+  /// Buoyancy "given": the buoyancy [N/m] of the following advance() calls (upward positive;
+  /// ignored otherwise).  Throws std::invalid_argument unless finite.
+  void set_buoyancy(double force);
   /// The parameters.
   const FrameMotionParameters& parameters() const { return parameters_; }
   /// The velocity schedule (prescribed mode).
   const VelocitySchedule& schedule() const { return schedule_; }
+  /// Free mode: the vertical acceleration of the last advance(), (F_contact,y + applied) / M
+  /// [m/s^2] (0 before the first and in prescribed mode).
+  double acceleration() const { return acceleration_; }
 
   /// Restart: time, displacement and velocity of the frame under `prefix`.
   void save_state(StateArchive& archive, const std::string& prefix) const;
@@ -253,8 +271,10 @@ private:
   VelocitySchedule schedule_;
   bool free_ = false;
   double time_ = 0.0;
-  double displacement_ = 0.0; ///< vertical displacement of the frame since t = 0 [m]
-  double velocity_ = 0.0;     ///< vertical velocity [m/s]
+  double displacement_ = 0.0;   ///< vertical displacement of the frame since t = 0 [m]
+  double velocity_ = 0.0;       ///< vertical velocity [m/s]
+  double given_buoyancy_ = 0.0; ///< buoyancy "given": the last set_buoyancy() [N/m]
+  double acceleration_ = 0.0;   ///< free mode: the acceleration of the last advance() [m/s^2]
   std::array<double, 2> translation0_{0.0, 0.0};
   RigidMotion motion_;
 
@@ -293,6 +313,8 @@ public:
   const RigidMotion& motion() const { return frame_.motion(); }
   /// The frame (its parameters and state: tip position, velocity, applied forces).
   const FrameMotion& frame() const { return frame_; }
+  /// FrameMotion::set_buoyancy (buoyancy "given").
+  void set_buoyancy(double force) { frame_.set_buoyancy(force); }
   /// Writes the results at `time` into the existing folder `dir`: `structure.csv` (one row per
   /// call: time, step and figures()) and, FE, `structure_sections.csv` (section resultants N,
   /// V, M at cuts y = section_spacing, 2 section_spacing, ... of the structure frame, one row
@@ -377,6 +399,15 @@ private:
 /// the frame; vertex velocities: the frame's (contact_velocity = frame) or the frame's plus the
 /// wall's rate of the last solve (full).  The state at construction is the self-weight solution
 /// (so a first solve does not show the self-weight as a velocity).
+///
+/// Free frame (Structure/Motion/mode = free): the FE solves the deformation relative to the frame,
+/// which accelerates with a (FrameMotion::acceleration()); in that frame the wall's body force is
+/// rho (g + a_y) downwards, so every solve scales the self-weight by (g + a_y) / g
+/// (fem::ElasticStructure::set_body_force_scale; g from Structure/gravity, skipped if it is 0).
+/// The wall's mass is Structure/density times its section, the same as the frame's M without
+/// ballast (the caisson scene: M = rho A + ballast, the ballast lumped in the frame).  With
+/// solve_every > 1 the scale is that of the solve step (the loads are averaged, the scale is
+/// not).  A prescribed frame keeps rho g (a schedule's velocity steps are impulses).
 class FemStructure : public Structure {
 public:
   /// Builds the mesh (fem::make_caisson_wall), the FE system and its factorisation, and solves

@@ -1,5 +1,7 @@
 #include "fem/elastic_structure.h"
 
+#include <stdexcept>
+
 #include <deal.II/base/exceptions.h>
 #include <deal.II/base/mpi.h>
 #include <deal.II/base/quadrature.h>
@@ -696,10 +698,20 @@ void ElasticStructure<dim>::assemble_traction_load() {
 }
 
 template <int dim>
+void ElasticStructure<dim>::set_body_force_scale(const double s) {
+  if (!std::isfinite(s))
+    throw std::invalid_argument("ElasticStructure: the body force scale " + std::to_string(s) +
+                                " is not finite");
+  body_scale_ = s;
+}
+
+template <int dim>
 void ElasticStructure<dim>::solve() {
   AssertThrow(assembled_, ExcMessage("Call assemble_system() before solve()."));
   Timer timer;
   TrilinosWrappers::MPI::Vector rhs(base_rhs_);
+  if (body_scale_ != 1.0)
+    rhs *= body_scale_;
   rhs += traction_rhs_;
   TrilinosWrappers::MPI::Vector x(locally_owned_dofs_, mpi_communicator_);
   if (direct_solver_) {
@@ -769,6 +781,8 @@ void ElasticStructure<dim>::solve_dynamic(const double dt) {
   history *= a0;
   history.add(a2, velocity_, a3, acceleration_);
   mass_matrix_.vmult(tmp, history);
+  if (body_scale_ != 1.0)
+    rhs *= body_scale_;
   rhs += traction_rhs_;
   rhs += tmp;
   if (!effective_solver_ || std::abs(a0 - factored_a_) > refactor_tolerance_ * factored_a_)
@@ -856,6 +870,8 @@ template <int dim>
 double ElasticStructure<dim>::load_work() const {
   const TrilinosWrappers::MPI::Vector u = owned_copy(solution_);
   TrilinosWrappers::MPI::Vector f(base_rhs_);
+  if (body_scale_ != 1.0)
+    f *= body_scale_;
   f += traction_rhs_;
   return f * u;
 }
@@ -991,7 +1007,8 @@ Tensor<1, dim> ElasticStructure<dim>::reaction_force(const types::boundary_id id
           stress_grad += stress[c][d] * fe_values.shape_grad(i, q)[d];
         if (hoop > 0 && c == 0) // the ring's force on the DoF belongs to the residual
           stress_grad += hoop * displacements[q][0] * fe_values.shape_value(i, q);
-        r += (stress_grad - parameters_.density * gravity_[c] * fe_values.shape_value(i, q)) *
+        r += (stress_grad -
+              body_scale_ * parameters_.density * gravity_[c] * fe_values.shape_value(i, q)) *
              fe_values.JxW(q);
       }
       reaction[c] += r;

@@ -175,6 +175,14 @@ public:
   /// Solves K u = f_self-weight + f_tractions with the factorisation or preconditioner of
   /// assemble_system(); collective.
   void solve();
+  /// Scales the self-weight load of the following solves (and of the reactions): the body force
+  /// is s rho g.  A structure carried by a frame that accelerates vertically with a_y (up
+  /// positive) under gravity (0, -g) feels rho (g + a_y) downwards in that frame: s = (g + a_y) /
+  /// g.  Assumes homogeneous Dirichlet boundaries (the Dirichlet lift is scaled with the
+  /// self-weight).  Default 1; throws std::invalid_argument unless finite.
+  void set_body_force_scale(double s);
+  /// The scale of set_body_force_scale().
+  double body_force_scale() const { return body_scale_; }
 
   /// Switches to structural dynamics, M u'' + K u = f, integrated by Newmark's method with
   /// (beta, gamma) from the current solution at rest (u' = 0, u'' = 0: right after solve() of
@@ -339,6 +347,7 @@ private:
   ElasticParameters parameters_;
   LameConstants lame_;
   dealii::Tensor<1, dim> gravity_;
+  double body_scale_ = 1.0; ///< set_body_force_scale()
   std::vector<dealii::types::boundary_id> coupling_ids_;
   std::vector<Dirichlet> dirichlet_;
 

@@ -35,7 +35,7 @@ endfunction()
 caisson_add_test_executable(test_common common LIBRARIES caisson_common)
 caisson_add_test_executable(test_sph sph LIBRARIES caisson_sph)
 caisson_add_test_executable(test_fem fem OWN_MAIN LIBRARIES caisson_fem)
-caisson_add_test_executable(test_coupling coupling OWN_MAIN LIBRARIES caisson_coupling)
+caisson_add_test_executable(test_coupling coupling OWN_MAIN LIBRARIES caisson_coupling caisson_app)
 
 # The FE classes under MPI (issue 5): every test_fem case is collective and runs on two
 # processes (a parallel::distributed triangulation splits the wall between them).

@@ -25,6 +25,18 @@
 /// blade advance before each report depth (the contact forces are per-step corrections, noisy
 /// from step to step); EPWP "under the blade" is the mean over the water particles in the box
 /// below the blade of width D and height epwp_box_height.
+///
+/// Self-weight sinking (Structure/Motion/mode = free; docs/caisson.md, "Self-weight sinking"):
+/// the frame follows Newton's law M dv/dt = F_contact,y - M g - F_jack with M = Structure/density
+/// times the wall section (per m of wall, plane strain: the half model's one wall) plus
+/// Caisson/ballast; the water particles' contact forces carry the whole pore pressure (the
+/// buoyancy is not added again).  The excavation is then driven by a schedule
+/// (Caisson/excavation_control = interval or rate) of the inner soil level, never below the
+/// blade tip + excavation_level, with an optional pause; the run ends at final_depth or at
+/// Time/end_time.  The records split the vertical forces exactly into the weight G, the
+/// hydrostatic buoyancy F_w, the side friction R_f (outer, inner) and the blade resistance R_b
+/// (the soil's on bevel and tip, plus the water's contact force beyond F_w), so that
+/// G - F_w - R_f - R_b = -M dv/dt at every step.
 
 #include <algorithm>
 #include <cmath>
@@ -64,9 +76,10 @@ constexpr double kDepthTolerance = 1e-9;
 constexpr double kStressOffset = 3.0;
 /// The layout version of the scene's restart state (save_state()).  Version 2 stored every value
 /// under its own name; version 3 adds the water level and the bevel-normal EPWP profile, 4 the
-/// sidewall stress measure.  Other
+/// sidewall stress measure, 5 the self-weight sinking (buoyancy sums, the excavation schedule,
+/// the events).  Other
 /// versions (version 1: values in a fixed order) are refused.
-constexpr double kStateVersion = 4;
+constexpr double kStateVersion = 5;
 
 class CaissonScene : public ParticleScene {
 public:
@@ -87,6 +100,8 @@ public:
     // and the renormalised continuity next to the structure instead of eq 23, which drains
     // the pore pressure there (tests/coupling/test_pore_pressure_wall.cc)
     contact_.near_structure_density = sph::NearStructureDensity::corrected_continuity;
+    // free mode: the split's water contacts carry no hydrostatic pressure; the scene adds it
+    structure_.motion.buoyancy = coupling::FrameMotionParameters::Buoyancy::given;
   }
 
   std::string type() const override { return "caisson"; }
@@ -105,15 +120,18 @@ public:
       Section s(v, "Structure");
       structure_.declare(v);
     }
-    declare_common(v, "Not used by the caisson scene (it ends when the velocity schedule, "
-                      "Structure/Motion/velocity_schedule, has brought the blade tip to "
-                      "Caisson/final_depth): simulated end time");
+    declare_common(v, "Structure/Motion/mode = free: the simulated end time (the run also ends "
+                      "when the blade reaches Caisson/final_depth); prescribed: not used (the run "
+                      "ends when the velocity schedule, Structure/Motion/velocity_schedule, has "
+                      "brought the blade tip to Caisson/final_depth)");
   }
 
   void check() const override {
     structure_.check();
     check_block();
-    (void)sinking_end_time(); // a schedule that never reaches final_depth is refused here
+    check_free_motion();
+    if (!free_motion())
+      (void)sinking_end_time(); // a schedule that never reaches final_depth is refused here
     check_saturated_soil(soil_, mixture_);
     check_excavation();
   }
@@ -125,16 +143,27 @@ public:
     return keys;
   }
 
-  /// The time at which the schedule brings the blade to final_depth (computed once, in build()).
+  /// Prescribed: the time at which the schedule brings the blade to final_depth (computed once,
+  /// in build()); free: Time/end_time.
   double end_time() const override { return end_time_; }
+  /// Free motion: the blade has reached final_depth.
+  bool finished() const override {
+    return free_motion() && structure_object_ && depth() >= final_depth_ - kDepthTolerance;
+  }
 
   void build() override {
-    end_time_ = sinking_end_time();
+    end_time_ = free_motion() ? time_.end_time : sinking_end_time();
+    // the caisson's mass from its concrete section (and the ballast): the frame's M
+    structure_.motion.mass_per_length = caisson_mass();
     make_system(dx_, "Caisson/dx");
     auto& sys = *system_;
     sys.soil_model = std::make_unique<sph::SoilModel<2>>(soil_, sys.gravity(), dx_);
     sys.water_model = std::make_unique<sph::WaterModel<2>>(water_, sys.gravity(), soil_depth_);
-    sys.mixture = std::make_unique<sph::MixtureModel<2>>(mixture_, soil_.grain_density,
+    // the time scaling (Caisson/time_scale S): the hydraulic conductivity S times larger, the
+    // excavation schedule S times faster (T_v = c_v t / L^2 unchanged)
+    sph::MixtureParameters mixture = mixture_;
+    mixture.hydraulic_conductivity *= time_scale_;
+    sys.mixture = std::make_unique<sph::MixtureModel<2>>(mixture, soil_.grain_density,
                                                          water_.reference_density, gravity_);
     const sph::Vec<2> lo(0, 0), hi(soil_width_, soil_depth_);
     add_saturated_soil(sys, sph::lattice_in_box<2>(lo, hi, dx_), dx_);
@@ -155,18 +184,30 @@ public:
     for (double m : sys.water->m)
       out_water_.initial_mass += m;
     next_excavation_ = excavation_start_;
+    inner_level_ = soil_depth_;
+    dug_level_ = soil_depth_;
+    next_tick_ = excavation_interval_ / time_scale_;
+    last_time_ = 0.0;
+    dig_clock_ = 0.0;
+    event_.reset(0.0, depth());
     std::sort(report_depths_.begin(), report_depths_.end());
   }
 
   sph::TimeStepChoice step() override {
-    if (excavate_ && depth() >= next_excavation_ - kDepthTolerance) {
-      excavate();
+    if (excavate_ && excavation_control_ == ExcavationControl::advance &&
+        depth() >= next_excavation_ - kDepthTolerance) {
+      excavate(tip_y() + excavation_level_);
       next_excavation_ = std::max(next_excavation_, excavation_start_);
       while (next_excavation_ <= depth() + kDepthTolerance)
         next_excavation_ += excavation_step_;
     }
+    if (excavate_ && excavation_control_ != ExcavationControl::advance)
+      scheduled_excavation();
     remove_out_particles();
     update_water_level();
+    step_buoyancy_ = buoyancy_now();
+    if (structure_.motion.buoyancy == coupling::FrameMotionParameters::Buoyancy::given)
+      structure_object_->set_buoyancy(step_buoyancy_);
     const auto choice = coupling::coupled_step(*system_, *structure_object_, end_time());
     accumulate(choice.dt);
     return choice;
@@ -198,7 +239,16 @@ public:
             "out_soil_particles",
             "drag_iterations",
             "water_level",
-            "epwp_abs_max"};
+            "epwp_abs_max",
+            "sinking_velocity",
+            "weight",
+            "buoyancy",
+            "water_excess_force",
+            "resistance",
+            "sinking_coefficient",
+            "force_imbalance",
+            "inner_soil_depth",
+            "excavating"};
   }
 
   std::vector<double> values() override {
@@ -220,7 +270,16 @@ public:
                                static_cast<double>(out_soil_.count),
                                static_cast<double>(system_->mixture->report().iterations),
                                system_->water_model->reference_level(),
-                               std::abs(field_epwp_now_)};
+                               std::abs(field_epwp_now_),
+                               -structure_object_->motion().velocity[1],
+                               weight(),
+                               a.buoyancy / t,
+                               water_excess(a) / t,
+                               resistance(a) / t,
+                               sinking_coefficient(a),
+                               a.time > 0 ? force_imbalance(a) : NAN,
+                               soil_depth_ - inner_level_,
+                               excavating_now() ? 1.0 : 0.0};
     if (a.time > 0) {
       resistance_rows_.push_back({depth(), a.outer_friction / t, a.inner_friction / t, a.blade / t,
                                   total, a.epwp_time > 0 ? a.epwp_blade / a.epwp_time : NAN});
@@ -245,6 +304,7 @@ public:
     }
     summary["caisson_mode"] = structure_object_->kind_name();
     summary["final_blade_depth"] = depth();
+    add_sinking_summary(summary);
     summary["excavations"] = static_cast<double>(excavation_.excavations);
     summary["removed_soil_particles"] = static_cast<double>(initial_soil_ - system_->soil->size());
     summary["removed_soil_mass"] = excavation_.removed_mass;
@@ -275,9 +335,98 @@ private:
     double initial_mass = 0; ///< the phase's mass at the start [kg/m]
   };
 
+  /// The excavation's driver (Caisson/excavation_control).
+  enum class ExcavationControl { advance, interval, rate };
+  /// The water level in the well while digging (Caisson/well_water): only "kept" (the water
+  /// replenishment keeps the well connected to the outer water, eqs 26-28).
+  enum class WellWater { kept };
+  /// One stagnation (the window mean sinking speed below rest_velocity for at least
+  /// stagnation_duration) or sudden sinking (above sudden_sinking_velocity): where it started,
+  /// when it ended (NaN: not yet), whether digging was paused when it started, and the largest
+  /// window mean sinking speed during a sudden sinking.
+  struct SinkingEvent {
+    double time = 0, depth = 0, end_time = NAN, paused = 0, peak_velocity = 0;
+  };
+  /// The running sums of one event window (Caisson/event_window of model time): the force
+  /// balance and the motion over it.
+  struct EventWindow {
+    double t0 = 0, depth0 = 0, max_speed = 0;
+    ForceAverages forces;
+    void reset(double t, double d) {
+      t0 = t;
+      depth0 = d;
+      max_speed = 0;
+      forces.clear();
+    }
+  };
+
   void declare_caisson(ParameterVisitor& v);
   /// The soil block, the caisson and the final depth fit together (InputError otherwise).
   void check_block() const;
+  /// Structure/Motion/mode = free: buoyancy, gravity and end time fit the scene (InputError).
+  void check_free_motion() const;
+  /// Whether the frame follows Newton's law (Structure/Motion/mode = free).
+  bool free_motion() const {
+    return structure_.motion.mode == coupling::FrameMotionParameters::Mode::free;
+  }
+  /// M = Structure/density times the wall section's area plus Caisson/ballast [kg/m].
+  double caisson_mass() const {
+    const auto& g = structure_.geometry;
+    return structure_.elastic.density * coupling::caisson_wall_area_below(g, g.height) + ballast_;
+  }
+  /// G = M g + F_jack [N/m] (the frame's parameters: g = Structure/Motion/gravity).
+  double weight() const {
+    return caisson_mass() * structure_.motion.gravity + structure_.motion.jacking_force;
+  }
+  /// The hydrostatic buoyancy now: the uplift of the water model's hydrostatic pressure below
+  /// the free water level (the level measured this step, inside the well as outside: the well's
+  /// water is kept at the outer level) on the caisson's outline (coupling::pressure_uplift; the
+  /// weakly compressible pressure, 1.9% above rho_w g z at 4 m and ~10% at 36 m with c_f = 30
+  /// m/s).
+  double buoyancy_now() const {
+    const auto& model = *system_->water_model;
+    return coupling::pressure_uplift(
+        structure_object_->surface(),
+        [&](double x, double y) {
+          return std::max(0.0, model.hydrostatic_pressure({x, y}));
+        },
+        4);
+  }
+  /// Whether the water particles' contact forces carry the hydrostatic pore pressure (without
+  /// Water/hydrostatic_split; with it they carry the excess only).
+  bool hydrostatic_in_contacts() const { return !water_.hydrostatic_split; }
+  /// R = R_f + R_b: the soil's vertical contact forces on all faces plus the water's beyond the
+  /// hydrostatic buoyancy (sums times dt, like `a`).
+  double resistance(const ForceAverages& a) const {
+    return a.outer_friction + a.inner_friction + a.blade + water_excess(a);
+  }
+  /// The water's vertical force beyond the hydrostatic buoyancy (sum times dt): the contact
+  /// force, less the buoyancy where the contacts carry it.
+  double water_excess(const ForceAverages& a) const {
+    return a.water_vertical - (hydrostatic_in_contacts() ? a.buoyancy : 0.0);
+  }
+  /// K_st = (G - F_w) / (R_f + R_b) of the sums `a` (NaN without any).
+  double sinking_coefficient(const ForceAverages& a) const {
+    return a.time > 0 ? (weight() * a.time - a.buoyancy) / resistance(a) : NAN;
+  }
+  /// (G - F_w - R) / G of the sums `a` (= -M dv/dt / G averaged, in free mode).
+  double force_imbalance(const ForceAverages& a) const {
+    return (weight() * a.time - a.buoyancy - resistance(a)) / (weight() * a.time);
+  }
+  /// Model time of digging in [t_a, t_b] (the pause window, divided by S, left out) [s].
+  double digging_time(double t_a, double t_b) const;
+  /// Whether the schedule digs at the current time (not in the pause window).
+  bool excavating_now() const;
+  /// Whether the model time t lies in the pause window (Caisson/excavation_pause / S).
+  bool paused_at(double t) const;
+  /// The scheduled excavation of this step (interval or rate): lowers the inner soil level,
+  /// never below the blade tip + excavation_level, and digs when it has fallen far enough.
+  void scheduled_excavation();
+  /// Adds the step to the event window and closes the window when it is full (events, force
+  /// balance at rest).
+  void track_events(const FaceForces& forces, double f_w, double dt);
+  /// summary.json's self-weight entries: weight, mass, the force balance, the events.
+  void add_sinking_summary(Json& summary) const;
   /// The excavation level against the blade (InputError), the report depths and the start of
   /// the excavation against the final depth (warnings: nothing is removed or reported there).
   void check_excavation() const;
@@ -289,10 +438,10 @@ private:
   double tip_x() const { return structure_object_->reference_point()[0]; }
   double depth() const { return soil_depth_ - tip_y(); }
 
-  /// Soil removal inside the well and water replenishment (eqs 26-28, sph::excavate).
-  void excavate() {
+  /// Soil removal inside the well above the world height y_limit and water replenishment (eqs
+  /// 26-28, sph::excavate).
+  void excavate(double y_limit) {
     const double x_limit = tip_x() - structure_.geometry.thickness - excavation_clearance_;
-    const double y_limit = tip_y() + excavation_level_;
     sph::excavate<2>(
         *system_, [&](const sph::Vec<2>& x) { return x[0] < x_limit && x[1] > y_limit; },
         excavation_);
@@ -363,6 +512,12 @@ private:
   std::vector<double> water_level_band_; // empty: level_band()'s default
   double window_ = 1.0, band_ = 3.0, epwp_box_height_ = 4.8, max_out_fraction_ = 0.01;
   double epwp_normal_length_ = 12.0, epwp_normal_spacing_ = 0.5;
+  ExcavationControl excavation_control_ = ExcavationControl::advance;
+  double excavation_interval_ = 10.0, excavation_rate_ = 0.1, time_scale_ = 1.0, ballast_ = 0.0;
+  std::vector<double> excavation_pause_; // empty: none; else from, to [s, times S]
+  WellWater well_water_ = WellWater::kept;
+  double event_window_ = 1.0, rest_velocity_ = 0.01, stagnation_duration_ = 2.0,
+         sudden_sinking_velocity_ = 0.5;
   sph::SoilParameters soil_;
   sph::WaterParameters water_;
   sph::MixtureParameters mixture_;
@@ -379,6 +534,18 @@ private:
   std::size_t next_report_ = 0;
   OutParticles out_water_, out_soil_;
   double next_excavation_ = 0, last_total_ = NAN;
+  /// the scheduled inner soil level and the level of the last scheduled dig (world y) [m], the
+  /// model time of the next interval tick and of the last step [s]
+  double inner_level_ = 0, dug_level_ = 0, next_tick_ = 0, last_time_ = 0;
+  double dig_clock_ = 0;     ///< interval: the digging time so far (pause left out) [s]
+  double step_buoyancy_ = 0; ///< the hydrostatic buoyancy of this step (buoyancy_now()) [N/m]
+  EventWindow event_;
+  /// the largest |G - F_w - R| / G of the event windows at rest, and how many there were
+  double balance_at_rest_ = NAN, rest_windows_ = 0;
+  double rest_largest_speed_ = 0; ///< the largest |v| of any step in a window at rest [m/s]
+  double rest_run_start_ = NAN, rest_run_depth_ = NAN; ///< the current run of windows at rest
+  bool in_stagnation_ = false, in_sudden_ = false;
+  std::vector<SinkingEvent> stagnations_, sudden_sinkings_;
   /// The EPWP of largest magnitude of the water now, and over the run (value [Pa], time [s],
   /// position [m]).
   double field_epwp_now_ = 0;
@@ -411,6 +578,50 @@ void CaissonScene::declare_caisson(ParameterVisitor& v) {
   v.real("excavation_clearance", excavation_clearance_, "m", Range::non_negative(),
          "Soil within this distance of the inner face is left in place");
   v.flag("excavation", excavate_, "Excavate inside the well (false: sinking only)");
+  v.choice("excavation_control", excavation_control_,
+           {{"advance", ExcavationControl::advance},
+            {"interval", ExcavationControl::interval},
+            {"rate", ExcavationControl::rate}},
+           "What drives the excavation: advance (every excavation_step of blade advance from "
+           "excavation_start, down to excavation_level above the tip), interval (the inner soil "
+           "level falls by excavation_step every excavation_interval) or rate (it falls at "
+           "excavation_rate); with interval and rate the level never goes below the blade tip + "
+           "excavation_level (the excavator waits for the caisson) and digging starts at t = 0");
+  v.real("excavation_interval", excavation_interval_, "s", Range::positive(),
+         "excavation_control = interval: time between two layers of excavation_step (divided "
+         "by time_scale)");
+  v.real("excavation_rate", excavation_rate_, "m/s", Range::positive(),
+         "excavation_control = rate: the rate at which the inner soil level is lowered (times "
+         "time_scale); the soil is removed whenever the level has fallen by excavation_step");
+  v.reals("excavation_pause", excavation_pause_, "s", Range::non_negative(),
+          "excavation_control = interval or rate: a time window 'from, to' in which no soil is "
+          "dug (the times divided by time_scale; empty: none), e.g. to produce a stagnation");
+  v.choice("well_water", well_water_, {{"kept", WellWater::kept}},
+           "The water level in the well while digging: kept (at the outer level: the "
+           "replenishment keeps the number of water particles, eqs 26-28); lowering it (dry "
+           "excavation, dewatering) is not supported");
+  v.real("time_scale", time_scale_, "-", Range::positive(),
+         "Speed-up S of the consolidation-preserving time scaling: the excavation schedule runs "
+         "S times faster (interval and pause times / S, rate x S) and the soil's hydraulic "
+         "conductivity is S times Mixture/hydraulic_conductivity, so that the consolidation "
+         "time factor T_v = c_v t / L^2 of the schedule is unchanged (inertia is not scaled: "
+         "S is safe while it stays negligible); 1: no scaling");
+  v.real("ballast", ballast_, "kg/m", Range::non_negative(),
+         "Structure/Motion/mode = free: mass added to the concrete wall (its weight and its "
+         "inertia), per m of wall; the wall's own mass is Structure/density times the section");
+  v.real("event_window", event_window_, "s", Range::positive(),
+         "Structure/Motion/mode = free: the model time over which the sinking speed and the "
+         "force balance are averaged for the events and errors.force_balance_at_rest");
+  v.real("rest_velocity", rest_velocity_, "m/s", Range::positive(),
+         "Structure/Motion/mode = free: the caisson is at rest in an event window when its mean "
+         "sinking speed there (blade advance / window) is below this in magnitude (force "
+         "balance check; stagnation)");
+  v.real("stagnation_duration", stagnation_duration_, "s", Range::positive(),
+         "Structure/Motion/mode = free: windows at rest for at least this long are a "
+         "stagnation event");
+  v.real("sudden_sinking_velocity", sudden_sinking_velocity_, "m/s", Range::positive(),
+         "Structure/Motion/mode = free: a window whose mean sinking speed exceeds this starts a "
+         "sudden-sinking event");
   v.reals("report_depths", report_depths_, "m", Range::positive(),
           "Blade depths at which the sidewall pressure and EPWP profiles are written");
   v.real("averaging_window", window_, "m", Range::positive(),
@@ -473,9 +684,41 @@ void CaissonScene::check_block() const {
                      "' must be 'from, to' with " + format_real(g.x_outer + 2 * dx_) +
                      " <= from < to <= " + format_real(soil_width_ - dx_) +
                      " m (outside the caisson, 2 dx clear of it, inside the soil block).");
-  if (structure_.motion.mode != coupling::FrameMotionParameters::Mode::prescribed)
-    throw InputError("Parameter 'Structure/Motion/mode' = 'free': the caisson scene sinks by a "
-                     "prescribed velocity schedule (allowed: prescribed).");
+}
+
+void CaissonScene::check_free_motion() const {
+  const auto& m = structure_.motion;
+  if (!free_motion()) {
+    if (excavation_control_ != ExcavationControl::advance)
+      throw InputError(
+          "Parameter 'Caisson/excavation_control' = '" +
+          std::string(excavation_control_ == ExcavationControl::interval ? "interval" : "rate") +
+          "' needs Structure/Motion/mode = free (a prescribed caisson's excavation "
+          "follows its advance; allowed: advance).");
+    return;
+  }
+  using B = coupling::FrameMotionParameters::Buoyancy;
+  const std::string given = m.buoyancy == B::contact       ? "contact"
+                            : m.buoyancy == B::hydrostatic ? "hydrostatic"
+                                                           : "given";
+  if (water_.hydrostatic_split && m.buoyancy != B::given)
+    throw InputError("Parameter 'Structure/Motion/buoyancy' = '" + given +
+                     "': with Water/hydrostatic_split = true the water particles' contact forces "
+                     "carry only the excess pore pressure, and the scene adds the hydrostatic "
+                     "buoyancy itself (allowed: given).");
+  if (!water_.hydrostatic_split && m.buoyancy != B::contact)
+    throw InputError("Parameter 'Structure/Motion/buoyancy' = '" + given +
+                     "': with Water/hydrostatic_split = false the water particles' contact forces "
+                     "carry the whole pore pressure, buoyancy included, and adding it would count "
+                     "it twice (allowed: contact).");
+  if (std::abs(m.gravity - gravity_) > 1e-12 * std::max(1.0, gravity_))
+    throw InputError("Parameter 'Structure/Motion/gravity' = " + format_real(m.gravity) +
+                     " m/s^2 must equal Gravity/g = " + format_real(gravity_) +
+                     " m/s^2 (the caisson and the particles fall under the same gravity).");
+  if (!(time_.end_time > 0) || !std::isfinite(time_.end_time))
+    throw_out_of_range("Time/end_time", time_.end_time, Range::positive(), "s",
+                       "a free caisson runs until then or until the blade is at "
+                       "Caisson/final_depth");
 }
 
 void CaissonScene::check_excavation() const {
@@ -496,7 +739,16 @@ void CaissonScene::check_excavation() const {
     std::cerr << "warning: Caisson/report_depths " << beyond
               << " m lie below Caisson/final_depth = " << format_real(final_depth_)
               << " m: no report is written for them.\n";
-  if (excavate_ && excavation_start_ >= final_depth_)
+  if (!excavation_pause_.empty() &&
+      (excavation_pause_.size() != 2 || !(excavation_pause_[0] < excavation_pause_[1])))
+    throw InputError("Parameter 'Caisson/excavation_pause' = '" + format_reals(excavation_pause_) +
+                     "' must be empty or 'from, to' with 0 <= from < to [s].");
+  if (excavation_control_ == ExcavationControl::advance && !excavation_pause_.empty())
+    throw InputError("Parameter 'Caisson/excavation_pause' = '" + format_reals(excavation_pause_) +
+                     "' applies to Caisson/excavation_control = interval or rate (allowed with "
+                     "advance: empty; a prescribed caisson pauses by its velocity schedule).");
+  if (excavate_ && excavation_control_ == ExcavationControl::advance &&
+      excavation_start_ >= final_depth_)
     std::cerr << "warning: Caisson/excavation_start = " << format_real(excavation_start_)
               << " m is not above Caisson/final_depth = " << format_real(final_depth_)
               << " m: no soil is excavated (Caisson/excavation = true).\n";
@@ -522,6 +774,155 @@ double CaissonScene::sinking_end_time() const {
     (-schedule.displacement(mid) < travel ? lo : hi) = mid;
   }
   return hi;
+}
+
+// ---- self-weight sinking: the excavation schedule, the events ---------------------------------
+
+double CaissonScene::digging_time(const double t_a, const double t_b) const {
+  double active = t_b - t_a;
+  if (excavation_pause_.size() == 2) {
+    const double p0 = excavation_pause_[0] / time_scale_, p1 = excavation_pause_[1] / time_scale_;
+    active -= std::max(0.0, std::min(t_b, p1) - std::max(t_a, p0));
+  }
+  return std::max(0.0, active);
+}
+
+bool CaissonScene::paused_at(const double t) const {
+  return excavation_pause_.size() == 2 && t >= excavation_pause_[0] / time_scale_ &&
+         t < excavation_pause_[1] / time_scale_;
+}
+
+bool CaissonScene::excavating_now() const {
+  if (!excavate_)
+    return false;
+  if (excavation_control_ == ExcavationControl::advance)
+    return depth() >= excavation_start_ - kDepthTolerance;
+  return !paused_at(system_->time());
+}
+
+void CaissonScene::scheduled_excavation() {
+  const double t = system_->time();
+  const double active = digging_time(last_time_, t);
+  last_time_ = t;
+  const double floor_level = tip_y() + excavation_level_; // never dig below this
+  bool tick = false;
+  if (excavation_control_ == ExcavationControl::rate) {
+    inner_level_ = std::max(inner_level_ - time_scale_ * excavation_rate_ * active, floor_level);
+  } else {
+    // the interval's clock runs on digging time only: next_tick_ is in digging time
+    dig_clock_ += active;
+    while (dig_clock_ >= next_tick_ - 1e-12) {
+      inner_level_ -= excavation_step_;
+      next_tick_ += excavation_interval_ / time_scale_;
+      tick = true;
+    }
+    if (tick)
+      inner_level_ = std::max(inner_level_, floor_level);
+  }
+  // dig when the level has fallen by a layer (rate) or at a tick (interval), to the level
+  const bool due = excavation_control_ == ExcavationControl::rate
+                       ? inner_level_ <= dug_level_ - excavation_step_ + kDepthTolerance
+                       : tick && inner_level_ < dug_level_ - kDepthTolerance;
+  if (!due)
+    return;
+  excavate(inner_level_);
+  dug_level_ = inner_level_;
+}
+
+void CaissonScene::track_events(const FaceForces& forces, const double f_w, const double dt) {
+  if (!free_motion())
+    return;
+  event_.forces.add(forces, NAN, dt);
+  event_.forces.add_buoyancy(f_w, dt);
+  event_.max_speed = std::max(event_.max_speed, std::abs(structure_object_->motion().velocity[1]));
+  const double t = system_->time();
+  if (t - event_.t0 < event_window_ - 1e-12)
+    return;
+  const double mean_speed = (depth() - event_.depth0) / (t - event_.t0); // sinking: positive
+  // at rest: the window's mean speed (the caisson chatters on the soil at a period of a fraction
+  // of a second with a few cm/s: the window mean removes it)
+  const bool at_rest = std::abs(mean_speed) < rest_velocity_;
+  if (at_rest) {
+    const double imbalance = std::abs(force_imbalance(event_.forces));
+    balance_at_rest_ =
+        std::isnan(balance_at_rest_) ? imbalance : std::max(balance_at_rest_, imbalance);
+    ++rest_windows_;
+    rest_largest_speed_ = std::max(rest_largest_speed_, event_.max_speed);
+    if (std::isnan(rest_run_start_)) {
+      rest_run_start_ = event_.t0;
+      rest_run_depth_ = event_.depth0;
+    }
+    if (!in_stagnation_ && t - rest_run_start_ >= stagnation_duration_ - 1e-12) {
+      SinkingEvent e;
+      e.time = rest_run_start_;
+      e.depth = rest_run_depth_;
+      e.paused = paused_at(rest_run_start_) ? 1.0 : 0.0;
+      stagnations_.push_back(e);
+      in_stagnation_ = true;
+    }
+  } else {
+    if (in_stagnation_)
+      stagnations_.back().end_time = event_.t0;
+    in_stagnation_ = false;
+    rest_run_start_ = NAN;
+    rest_run_depth_ = NAN;
+  }
+  if (mean_speed > sudden_sinking_velocity_) {
+    if (!in_sudden_) {
+      SinkingEvent e;
+      e.time = event_.t0;
+      e.depth = event_.depth0;
+      e.paused = paused_at(event_.t0) ? 1.0 : 0.0;
+      sudden_sinkings_.push_back(e);
+      in_sudden_ = true;
+    }
+    sudden_sinkings_.back().peak_velocity =
+        std::max(sudden_sinkings_.back().peak_velocity, mean_speed);
+  } else {
+    if (in_sudden_)
+      sudden_sinkings_.back().end_time = event_.t0;
+    in_sudden_ = false;
+  }
+  event_.reset(t, depth());
+}
+
+void CaissonScene::add_sinking_summary(Json& summary) const {
+  Json& w = summary["self_weight"];
+  w["mode"] = free_motion() ? "free" : "prescribed";
+  w["mass_per_length"] = caisson_mass();
+  w["wall_area"] =
+      coupling::caisson_wall_area_below(structure_.geometry, structure_.geometry.height);
+  w["weight"] = weight();
+  w["jacking_force"] = structure_.motion.jacking_force;
+  w["ballast"] = ballast_;
+  w["time_scale"] = time_scale_;
+  w["inner_soil_depth"] = soil_depth_ - inner_level_;
+  if (!free_motion())
+    return;
+  w["final_velocity"] = -structure_object_->motion().velocity[1];
+  w["rest_windows"] = rest_windows_;
+  // the chatter: the largest instantaneous speed in a window at rest
+  w["rest_largest_speed"] = rest_largest_speed_;
+  // the largest |G - F_w - R| / G over the event windows at rest (none: NaN, i.e. null)
+  summary["errors"]["force_balance_at_rest"] = balance_at_rest_;
+  const auto events = [](const std::vector<SinkingEvent>& list, bool sudden) {
+    Json a = Json::array();
+    for (const auto& e : list) {
+      Json j = Json::object();
+      j["time"] = e.time;
+      j["depth"] = e.depth;
+      j["end_time"] = e.end_time;
+      j["digging_paused"] = e.paused > 0.5;
+      if (sudden)
+        j["peak_velocity"] = e.peak_velocity;
+      a.push_back(j);
+    }
+    return a;
+  };
+  summary["events"]["stagnation"] = events(stagnations_, false);
+  summary["events"]["sudden_sinking"] = events(sudden_sinkings_, true);
+  summary["events"]["stagnation_count"] = static_cast<double>(stagnations_.size());
+  summary["events"]["sudden_sinking_count"] = static_cast<double>(sudden_sinkings_.size());
 }
 
 // ---- particle removal at the model's bounds ----------------------------------------------------
@@ -599,11 +1000,15 @@ void CaissonScene::accumulate(double dt) {
     stress_time_.assign(bins_.size(), 0.0);
   }
   const FaceForces forces = face_forces(dt, in_window);
+  const double f_w = step_buoyancy_;
   const double epwp = epwp_under_blade(nullptr);
   track_field_epwp();
   row_.add(forces, epwp, dt);
+  row_.add_buoyancy(f_w, dt);
+  track_events(forces, f_w, dt);
   if (in_window) {
     window_sum_.add(forces, epwp, dt);
+    window_sum_.add_buoyancy(f_w, dt);
     window_sum_.add_profile(epwp_along_bevel_normal(), dt);
     sample_outer_face(dt);
   }
@@ -714,6 +1119,10 @@ void CaissonScene::write_report(double target) {
   r.inner = a.inner_friction / t;
   r.blade = a.blade / t;
   r.total = r.outer + r.inner + r.blade;
+  r.weight = weight();
+  r.buoyancy = a.buoyancy / t;
+  r.water_excess = water_excess(a) / t;
+  r.sinking_coefficient = sinking_coefficient(a);
   r.epwp_blade = a.epwp_time > 0 ? a.epwp_blade / a.epwp_time : NAN;
   epwp_under_blade(&r.epwp_max);
   const double k0 = soil_.initial_k0();
@@ -812,6 +1221,19 @@ void CaissonScene::save_state(StateArchive& a) const {
   a.put("scene.last_total", last_total_);
   a.put("scene.field_epwp_now", field_epwp_now_);
   a.put("scene.field_epwp_extreme", field_epwp_extreme_);
+  a.put("scene.schedule", std::vector<double>{inner_level_, dug_level_, next_tick_, last_time_,
+                                              dig_clock_, step_buoyancy_});
+  a.put("scene.event_window", std::vector<double>{event_.t0, event_.depth0, event_.max_speed});
+  event_.forces.save(a, "scene.event_window.");
+  a.put("scene.rest", std::vector<double>{balance_at_rest_, rest_windows_, rest_run_start_,
+                                          rest_run_depth_, in_stagnation_ ? 1.0 : 0.0,
+                                          in_sudden_ ? 1.0 : 0.0, rest_largest_speed_});
+  for (const auto* list : {&stagnations_, &sudden_sinkings_}) {
+    std::vector<double> flat;
+    for (const auto& e : *list)
+      flat.insert(flat.end(), {e.time, e.depth, e.end_time, e.paused, e.peak_velocity});
+    a.put(list == &stagnations_ ? "scene.stagnations" : "scene.sudden_sinkings", flat);
+  }
   row_.save(a, "scene.row.");
   window_sum_.save(a, "scene.window_sum.");
   a.put("scene.bins", bins_);
@@ -831,7 +1253,7 @@ void CaissonScene::load_state(const StateArchive& a) {
                                                    : std::string("1 (values in a fixed order)")) +
                      "; this program reads layout " + format_real(kStateVersion) +
                      " (3: with the water level and the bevel-normal EPWP; 4: the sidewall stress "
-                     "measure).  Continue it with the program "
+                     "measure; 5: the self-weight sinking).  Continue it with the program "
                      "that wrote it, or start the run again.");
   next_report_ = a.size_count("scene.next_report");
   initial_soil_ = a.size_count("scene.initial_soil");
@@ -846,6 +1268,40 @@ void CaissonScene::load_state(const StateArchive& a) {
   last_total_ = a.real("scene.last_total");
   field_epwp_now_ = a.real("scene.field_epwp_now");
   field_epwp_extreme_ = a.array("scene.field_epwp_extreme");
+  const auto array_of = [&](const std::string& key, std::size_t n) {
+    const auto& v = a.array(key);
+    if (v.size() != n)
+      throw InputError("Restart: checkpoint entry '" + key + "' has " + std::to_string(v.size()) +
+                       " values, expected " + std::to_string(n) + ".");
+    return v;
+  };
+  const auto sched = array_of("scene.schedule", 6);
+  step_buoyancy_ = sched[5];
+  inner_level_ = sched[0];
+  dug_level_ = sched[1];
+  next_tick_ = sched[2];
+  last_time_ = sched[3];
+  dig_clock_ = sched[4];
+  const auto ew = array_of("scene.event_window", 3);
+  event_.t0 = ew[0];
+  event_.depth0 = ew[1];
+  event_.max_speed = ew[2];
+  event_.forces.load(a, "scene.event_window.");
+  const auto rest = array_of("scene.rest", 7);
+  rest_largest_speed_ = rest[6];
+  balance_at_rest_ = rest[0];
+  rest_windows_ = rest[1];
+  rest_run_start_ = rest[2];
+  rest_run_depth_ = rest[3];
+  in_stagnation_ = rest[4] > 0.5;
+  in_sudden_ = rest[5] > 0.5;
+  for (auto* list : {&stagnations_, &sudden_sinkings_}) {
+    const auto& flat =
+        a.array(list == &stagnations_ ? "scene.stagnations" : "scene.sudden_sinkings");
+    list->clear();
+    for (std::size_t k = 0; k + 4 < flat.size(); k += 5)
+      list->push_back({flat[k], flat[k + 1], flat[k + 2], flat[k + 3], flat[k + 4]});
+  }
   row_.load(a, "scene.row.");
   window_sum_.load(a, "scene.window_sum.");
   bins_ = a.array("scene.bins");

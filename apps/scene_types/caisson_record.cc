@@ -186,6 +186,10 @@ void add_report_summary(Json& r, const Report& rep, const std::vector<Resistance
   r["outer_friction"] = rep.outer;
   r["inner_friction"] = rep.inner;
   r["blade_resistance"] = rep.blade;
+  r["weight"] = rep.weight;
+  r["buoyancy"] = rep.buoyancy;
+  r["water_excess_force"] = rep.water_excess;
+  r["sinking_coefficient"] = rep.sinking_coefficient;
   for (const auto& [name, value] : rep.structure_figures)
     r[name] = value;
   // The band before the report depth: mean and standard deviation of the rows (each row an

@@ -29,9 +29,12 @@ struct ForceAverages {
   double inner_friction = 0; ///< sum of FaceForces::inner dt
   double blade = 0;          ///< sum of FaceForces::blade dt
   double water_vertical = 0; ///< sum of FaceForces::water dt
-  double epwp_blade = 0;     ///< sum of the EPWP under the blade dt, over the steps with water
-                             ///< in the box below the blade
-  double epwp_time = 0;      ///< summed dt of those steps [s]
+  /// sum of the hydrostatic buoyancy F_w dt (rho_w g times the wall area below the free water
+  /// level; the reference the water's contact force is split against)
+  double buoyancy = 0;
+  double epwp_blade = 0; ///< sum of the EPWP under the blade dt, over the steps with water
+                         ///< in the box below the blade
+  double epwp_time = 0;  ///< summed dt of those steps [s]
   /// the EPWP profile along the bevel normal (BevelNormal) summed with dt, per sample point, and
   /// the summed dt of each point's samples (a point with no water around is left out)
   std::vector<double> normal_epwp, normal_time;
@@ -39,6 +42,8 @@ struct ForceAverages {
   void clear() { *this = ForceAverages(); }
   /// Adds one step of length dt (an EPWP that is not finite, no water in the box, is left out).
   void add(const FaceForces& f, double epwp, double dt);
+  /// Adds the hydrostatic buoyancy F_w [N/m] of one step of length dt.
+  void add_buoyancy(double f_w, double dt) { buoyancy += f_w * dt; }
   /// Adds one step of the bevel-normal profile (NaN entries are left out).
   void add_profile(const std::vector<double>& profile, double dt);
   /// Calls f(name, value) for every sum (the restart keys).
@@ -49,6 +54,7 @@ struct ForceAverages {
     f("inner_friction", inner_friction);
     f("blade", blade);
     f("water_vertical", water_vertical);
+    f("buoyancy", buoyancy);
     f("epwp_blade", epwp_blade);
     f("epwp_time", epwp_time);
   }
@@ -87,7 +93,11 @@ struct Report {
   double water_level = 0;          ///< the free water level the EPWP is referred to [m]
   double normal_peak = 0;          ///< largest EPWP of the bevel-normal profile [Pa]
   double normal_peak_distance = 0; ///< its distance from the bevel's midpoint [m]
-  double total = 0, outer = 0, inner = 0, blade = 0;     ///< resistances over the window [N/m]
+  double total = 0, outer = 0, inner = 0, blade = 0; ///< resistances over the window [N/m]
+  /// Self-weight sinking (docs/caisson.md): the weight G = M g + F_jack, the hydrostatic
+  /// buoyancy F_w, the water's contact force beyond F_w (counted in the blade resistance
+  /// R_b) and K_st = (G - F_w) / (R_f + R_b), over the window [N/m, -]
+  double weight = 0, buoyancy = 0, water_excess = 0, sinking_coefficient = 0;
   std::vector<double> bin_depth, pressure, k0_reference; ///< sidewall pressure profile
   /// the same bins from the soil's stress 3 dx outside the face (NaN: no sample) [Pa]
   std::vector<double> stress_pressure;
@@ -119,6 +129,10 @@ struct Report {
     f("outer", outer);
     f("inner", inner);
     f("blade", blade);
+    f("weight", weight);
+    f("buoyancy", buoyancy);
+    f("water_excess", water_excess);
+    f("sinking_coefficient", sinking_coefficient);
   }
   template <class F>
   void for_each_profile(F&& f) {

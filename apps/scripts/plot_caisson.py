@@ -142,3 +142,42 @@ if r:
         ax.axhspan(200, 240, color="tab:red", alpha=0.2, label="paper at 7 m: 200-240 kPa")
         ax.axhline(500, color="tab:red", ls="--", label="paper at 36 m: > 500 kPa")
         save_depth_plot(ax, fig, "EPWP under the blade [kPa]", "caisson_epwp_depth.png")
+
+# Self-weight sinking (Structure/Motion/mode = free): blade depth and inner soil depth against
+# time, and the sinking coefficient K_st = (G - F_w) / (R_f + R_b) of each time-series row
+# against the blade depth, with the stagnation and sudden-sinking events.
+ts_path = os.path.join(d, "timeseries.csv")
+ts = read_csv(ts_path) if os.path.exists(ts_path) else {}
+if s.get("self_weight", {}).get("mode") == "free" and ts and "sinking_coefficient" in ts:
+    fig, (ax1, ax2) = plt.subplots(1, 2, figsize=(11, 4.5))
+    ax1.plot(ts["time"], ts["depth"], label="blade depth")
+    ax1.plot(ts["time"], ts["inner_soil_depth"], "--", label="inner soil level (scheduled)")
+    events = s.get("events", {})
+    for k, e in enumerate(events.get("stagnation", [])):
+        ax1.axvspan(e["time"], e["end_time"] if e["end_time"] is not None else ts["time"][-1],
+                    color="tab:red", alpha=0.15, label="stagnation" if k == 0 else None)
+    for k, e in enumerate(events.get("sudden_sinking", [])):
+        ax1.axvline(e["time"], color="tab:purple", ls=":",
+                    label="sudden sinking" if k == 0 else None)
+    ax1.invert_yaxis()
+    ax1.set_xlabel("time [s]")
+    ax1.set_ylabel("depth below the soil surface [m]")
+    ax1.grid(alpha=0.3)
+    ax1.legend(fontsize=8)
+    pairs = [(dep, k) for dep, k in zip(ts["depth"], ts["sinking_coefficient"])
+             if isinstance(k, float) and k == k and 0 < k < 3]
+    if pairs:
+        ax2.plot([k for _, k in pairs], [dep for dep, _ in pairs], ".", ms=3,
+                 label="K_st of each time-series row")
+    ax2.axvspan(1.05, 1.25, color="tab:green", alpha=0.15, label="design range 1.05-1.25")
+    ax2.axvline(1.0, color="k", lw=0.8)
+    ax2.invert_yaxis()
+    ax2.set_xlabel("sinking coefficient K_st = (G - F_w) / (R_f + R_b)")
+    ax2.set_ylabel("blade depth [m]")
+    ax2.grid(alpha=0.3)
+    ax2.legend(fontsize=8)
+    fig.suptitle("Self-weight sinking: G = %.2f MN/m" % (s["self_weight"]["weight"] / 1e6))
+    fig.tight_layout()
+    fig.savefig(os.path.join(d, "caisson_sinking.png"), dpi=120)
+else:
+    remove_stale("caisson_sinking.png")

@@ -728,6 +728,43 @@ TEST_CASE("FE structure: free mode moves the frame as the rigid structure does",
   CHECK(fe->motion().velocity[1] != 0.0);
 }
 
+TEST_CASE("FE structure: a free frame's acceleration enters the wall's body force",
+          "[coupling][structure][fem]") {
+  // In free fall (no contact, no jack, no buoyancy) the frame accelerates at -g and in the frame
+  // the wall is weightless: body force rho (g + a) = 0, the static solve's displacement 0, while
+  // the wall at construction (and a prescribed frame) carries its self-weight.  Half the weight
+  // held by the jack's opposite (a lift of M g / 2): a = -g / 2, half the self-weight deflection.
+  const fem::CaissonWallGeometry g;
+  FrameMotionParameters m;
+  m.mode = FrameMotionParameters::Mode::free;
+  const auto max_u = [](const Structure& s) {
+    for (const auto& [name, value] : s.figures())
+      if (name == "max_displacement")
+        return value;
+    return -1.0;
+  };
+  FemStructure fall(quasi_static(), fem::ElasticParameters(), g, m, 0.2);
+  const double u_weight = max_u(fall);
+  REQUIRE(u_weight > 0);
+  fall.set_contact_forces({});
+  fall.advance(0.0, 1e-2);
+  CHECK(fall.frame().acceleration() == Approx(-9.81).epsilon(1e-12));
+  CHECK(fall.elastic_structure().body_force_scale() == Approx(0.0).margin(1e-12));
+  CHECK(max_u(fall) == Approx(0.0).margin(1e-9 * u_weight));
+  m.jacking_force = -0.5 * m.mass_per_length * m.gravity; // an upward pull of half the weight
+  FemStructure half(quasi_static(), fem::ElasticParameters(), g, m, 0.2);
+  half.set_contact_forces({});
+  half.advance(0.0, 1e-2);
+  CHECK(half.elastic_structure().body_force_scale() == Approx(0.5).epsilon(1e-12));
+  CHECK(max_u(half) == Approx(0.5 * u_weight).epsilon(1e-9));
+  m.mode = FrameMotionParameters::Mode::prescribed;
+  FemStructure held(quasi_static(), fem::ElasticParameters(), g, m, 0.2);
+  held.set_contact_forces({});
+  held.advance(0.0, 1e-2);
+  CHECK(held.elastic_structure().body_force_scale() == 1.0);
+  CHECK(max_u(held) == Approx(u_weight).epsilon(1e-9));
+}
+
 TEST_CASE("FE structure: outputs", "[coupling][structure][fem]") {
   const fem::CaissonWallGeometry g;
   FemStructureParameters fp;
@@ -877,7 +914,7 @@ TEST_CASE("structure parameters: read, factory, and the messages of bad values",
         "Parameter 'Structure/Motion/interpolation' = 'cubic' is not one of: constant, linear.");
   CHECK(read("Structure/Motion/buoyancy", "archimedes") ==
         "Parameter 'Structure/Motion/buoyancy' = 'archimedes' is not one of: contact, "
-        "hydrostatic.");
+        "hydrostatic, given.");
   CHECK(read("Structure/Motion/mass_per_length", "0") ==
         "Parameter 'Structure/Motion/mass_per_length' = 0 is out of the allowed range (0, inf) "
         "[kg/m].");

@@ -224,6 +224,40 @@ add_test(NAME caisson_small:band
                  ${CAISSON_TEST_OUT}/caisson_small)
 set_tests_properties(caisson_small:band PROPERTIES FIXTURES_REQUIRED caisson_small
                      LABELS validation)
+# Self-weight sinking (issue 18), caisson_self_weight.prm on the reduced domain (72 m x 48 m,
+# dx = 2.4 m, 24 m wall: 79.92 m^2 of section), no ballast.
+set(CAISSON_SELF_WEIGHT_SMALL ${CAISSON_SMALL} Caisson/ballast=0 Caisson/report_depths=1
+    Output/plots=false Output/checkpoint_interval=0)
+# A light free block (Structure/density = 500: G = 0.39 MN/m) on the soil without excavation
+# settles (at 1.27 m) and rests: over every 1 s event window at rest (mean speed below 0.01
+# m/s) the weight is balanced by the buoyancy and the contact forces within 1% (the issue's
+# bound; the window's imbalance is M dv / (G T): the block chatters on the soil at ~3 cm/s, which
+# allows 0.6%; measured 2026-12-18: see docs/caisson.md).  At least 4 windows at rest.
+caisson_scene_test(caisson_free_at_rest caisson_self_weight.prm
+  SET ${CAISSON_SELF_WEIGHT_SMALL} Structure/density=500 Caisson/excavation=false
+      Caisson/final_depth=8 Time/end_time=8
+  CHECK --expect "errors.force_balance_at_rest < 0.01" --expect "self_weight.rest_windows >= 4"
+        --columns depth,sinking_velocity,weight,buoyancy,resistance,sinking_coefficient
+  TIMEOUT 300)
+# The concrete wall (G = 1.96 MN/m) with the inner soil dug at 2 m/s (never below the blade
+# tip), the digging paused from 4 to 10 s: the caisson is at rest at the end of the pause (a
+# stagnation: event windows of 1 s with a mean speed below Caisson/rest_velocity = 5 cm/s for
+# 2 s; it creeps at 2-5 cm/s, against 2-3.6 m/s while the digging keeps up) and advances by
+# more than 1 m after it.  Measured 2026-12-18: it outran the digging in its first fall (8.48 m
+# at 3.0 s, the inner soil level at 5.8 m) and stood from 3.0 s through the pause (8.66 m at
+# 10 s); after the digging resumed it reached 12 m at 12.8 s (3.3 m); 19.5 s CPU on 1 thread.
+# The check fails for a caisson that keeps moving (the same with the default rest_velocity of
+# 1 cm/s, or rate 0.5 m/s with Structure/density = 1000).
+caisson_scene_test(caisson_self_weight_stagnation caisson_self_weight.prm
+  SET ${CAISSON_SELF_WEIGHT_SMALL} Caisson/final_depth=12 Time/end_time=16
+      "Caisson/excavation_pause=4,10" Caisson/excavation_rate=2 Caisson/rest_velocity=0.05
+  CHECK --columns depth,sinking_velocity,sinking_coefficient,inner_soil_depth
+  TIMEOUT 300)
+add_test(NAME caisson_self_weight_stagnation:events
+         COMMAND ${CAISSON_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/check_stagnation.py
+                 ${CAISSON_TEST_OUT}/caisson_self_weight_stagnation 4 10 1.0)
+set_tests_properties(caisson_self_weight_stagnation:events PROPERTIES
+                     FIXTURES_REQUIRED caisson_self_weight_stagnation LABELS validation)
 # Stability (issue 6): sinking at 10 m/s, k = 1e-9 m/s, a 100 times stiffer soil.
 caisson_scene_test(stability_caisson_fast caisson.prm
   SET ${CAISSON_SMALL} Caisson/final_depth=8 "Caisson/report_depths=8"
