@@ -229,14 +229,15 @@ set_tests_properties(caisson_small:band PROPERTIES FIXTURES_REQUIRED caisson_sma
 set(CAISSON_SELF_WEIGHT_SMALL ${CAISSON_SMALL} Caisson/ballast=0 Caisson/report_depths=1
     Output/plots=false Output/checkpoint_interval=0)
 # A light free block (Structure/density = 500: G = 0.39 MN/m) on the soil without excavation
-# settles (at 1.27 m) and rests: over every 1 s event window at rest (mean speed below 0.01
-# m/s) the weight is balanced by the buoyancy and the contact forces within 1% (the issue's
-# bound; the window's imbalance is M dv / (G T): the block chatters on the soil at ~3 cm/s, which
-# allows 0.6%; measured 2026-12-18: see docs/caisson.md).  At least 4 windows at rest.
+# settles (at 1.27 m within 1 s) and rests: over every 2 s event window at rest (mean speed below
+# 0.01 m/s) the weight is balanced by the buoyancy and the contact forces within 1% (the issue's
+# bound).  The window's imbalance is M dv / (G T) <= 2 v_max / (g T): the block chatters on the
+# soil with |v| up to 0.087 m/s, which allows 0.9%.  Measured 2026-12-18: 0.39%, 4 windows at
+# rest (with 1 s windows: 0.60%, 5 windows); 12.7 s CPU on 1 thread.
 caisson_scene_test(caisson_free_at_rest caisson_self_weight.prm
   SET ${CAISSON_SELF_WEIGHT_SMALL} Structure/density=500 Caisson/excavation=false
-      Caisson/final_depth=8 Time/end_time=8
-  CHECK --expect "errors.force_balance_at_rest < 0.01" --expect "self_weight.rest_windows >= 4"
+      Caisson/final_depth=8 Time/end_time=12 Caisson/event_window=2
+  CHECK --expect "errors.force_balance_at_rest < 0.01" --expect "self_weight.rest_windows >= 3"
         --columns depth,sinking_velocity,weight,buoyancy,resistance,sinking_coefficient
   TIMEOUT 300)
 # The concrete wall (G = 1.96 MN/m) with the inner soil dug at 2 m/s (never below the blade
