@@ -227,7 +227,7 @@ set_tests_properties(caisson_small:band PROPERTIES FIXTURES_REQUIRED caisson_sma
 # Self-weight sinking (issue 18), caisson_self_weight.prm on the reduced domain (72 m x 48 m,
 # dx = 2.4 m, 24 m wall: 79.92 m^2 of section), no ballast.
 set(CAISSON_SELF_WEIGHT_SMALL ${CAISSON_SMALL} Caisson/ballast=0 Caisson/report_depths=1
-    Output/plots=false Output/checkpoint_interval=0)
+    Output/plots=false)
 # A light free block (Structure/density = 500: G = 0.39 MN/m) on the soil without excavation
 # settles (at 1.27 m within 1 s) and rests: over every 2 s event window at rest (mean speed below
 # 0.01 m/s) the weight is balanced by the buoyancy and the contact forces within 1% (the issue's
@@ -236,7 +236,7 @@ set(CAISSON_SELF_WEIGHT_SMALL ${CAISSON_SMALL} Caisson/ballast=0 Caisson/report_
 # rest (with 1 s windows: 0.60%, 5 windows); 12.7 s CPU on 1 thread.
 caisson_scene_test(caisson_free_at_rest caisson_self_weight.prm
   SET ${CAISSON_SELF_WEIGHT_SMALL} Structure/density=500 Caisson/excavation=false
-      Caisson/final_depth=8 Time/end_time=12 Caisson/event_window=2
+      Caisson/final_depth=8 Time/end_time=12 Caisson/event_window=2 Output/checkpoint_interval=0
   CHECK --expect "errors.force_balance_at_rest < 0.01" --expect "self_weight.rest_windows >= 3"
         --columns depth,sinking_velocity,weight,buoyancy,resistance,sinking_coefficient
   TIMEOUT 300)
@@ -249,9 +249,11 @@ caisson_scene_test(caisson_free_at_rest caisson_self_weight.prm
 # 10 s); after the digging resumed it reached 12 m at 12.8 s (3.3 m); 19.5 s CPU on 1 thread.
 # The check fails for a caisson that keeps moving (the same with the default rest_velocity of
 # 1 cm/s, or rate 0.5 m/s with Structure/density = 1000).
+set(CAISSON_SELF_WEIGHT_STAGNATION ${CAISSON_SELF_WEIGHT_SMALL} Caisson/final_depth=12
+    Time/end_time=16 "Caisson/excavation_pause=4,10" Caisson/excavation_rate=2
+    Caisson/rest_velocity=0.05 Output/checkpoint_interval=5)
 caisson_scene_test(caisson_self_weight_stagnation caisson_self_weight.prm
-  SET ${CAISSON_SELF_WEIGHT_SMALL} Caisson/final_depth=12 Time/end_time=16
-      "Caisson/excavation_pause=4,10" Caisson/excavation_rate=2 Caisson/rest_velocity=0.05
+  SET ${CAISSON_SELF_WEIGHT_STAGNATION}
   CHECK --columns depth,sinking_velocity,sinking_coefficient,inner_soil_depth
   TIMEOUT 300)
 add_test(NAME caisson_self_weight_stagnation:events
@@ -259,6 +261,21 @@ add_test(NAME caisson_self_weight_stagnation:events
                  ${CAISSON_TEST_OUT}/caisson_self_weight_stagnation 4 10 1.0)
 set_tests_properties(caisson_self_weight_stagnation:events PROPERTIES
                      FIXTURES_REQUIRED caisson_self_weight_stagnation LABELS validation)
+# Its restart from the checkpoint at 10 s (in the stagnation, the digging about to resume) is a
+# bit-for-bit continuation (check_restart.py: the schedule, the event windows and events, the
+# given buoyancy in the checkpoint; measured 2026-12-18: identical, 5.8 s CPU).
+set(CAISSON_SELF_WEIGHT_STAGNATION_ARGS)
+foreach(s ${CAISSON_SELF_WEIGHT_STAGNATION})
+  list(APPEND CAISSON_SELF_WEIGHT_STAGNATION_ARGS --set ${s})
+endforeach()
+add_test(NAME restart:caisson_self_weight
+         COMMAND ${CAISSON_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/check_restart.py
+                 ${CAISSON_TEST_OUT}/caisson_self_weight_stagnation
+                 ${CAISSON_TEST_OUT}/restart_caisson_self_weight -- $<TARGET_FILE:caisson-sim>
+                 ${CAISSON_SCENES}/caisson_self_weight.prm ${CAISSON_SELF_WEIGHT_STAGNATION_ARGS})
+set_tests_properties(restart:caisson_self_weight PROPERTIES
+                     FIXTURES_REQUIRED caisson_self_weight_stagnation LABELS validation
+                     TIMEOUT 600 ENVIRONMENT "${CAISSON_TEST_ENVIRONMENT}")
 # Stability (issue 6): sinking at 10 m/s, k = 1e-9 m/s, a 100 times stiffer soil.
 caisson_scene_test(stability_caisson_fast caisson.prm
   SET ${CAISSON_SMALL} Caisson/final_depth=8 "Caisson/report_depths=8"
