@@ -3,6 +3,7 @@
 #include <omp.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -12,6 +13,7 @@
 #include <map>
 #include <sstream>
 #include <stdexcept>
+#include <vector>
 
 #include "apps/plot_launcher.h"
 #include "common/error.h"
@@ -133,10 +135,16 @@ int run_benchmark(Scene& scene, const RunOptions& options) {
   for (int i = 0; i < 10; ++i)
     scene.step();
   sys->timers() = sph::StepTimers();
-  const auto t0 = Clock::now();
-  for (int i = 0; i < options.benchmark_steps; ++i)
+  // the implicit drag's CG iterations of every timed step (read after the step, not timed)
+  std::vector<int> cg_iterations;
+  double wall = 0.0;
+  for (int i = 0; i < options.benchmark_steps; ++i) {
+    const auto t0 = Clock::now();
     scene.step();
-  const double wall = since(t0);
+    wall += since(t0);
+    if (sys->mixture)
+      cg_iterations.push_back(sys->mixture->report().iterations);
+  }
   long moving = 0;
   const Json counts = particle_counts(sys, moving);
   const double pss = static_cast<double>(moving) * options.benchmark_steps / wall;
@@ -155,6 +163,19 @@ int run_benchmark(Scene& scene, const RunOptions& options) {
   if (t.structure > 0)
     std::printf("  structure (contact-load mapping + solve): %.3f ms (%.1f%% of the step)\n",
                 t.structure * per, 100 * t.structure / total);
+  Json cg = Json::object();
+  if (!cg_iterations.empty()) {
+    long sum = 0;
+    int largest = 0;
+    for (const int it : cg_iterations) {
+      sum += it;
+      largest = std::max(largest, it);
+    }
+    const double mean = static_cast<double>(sum) / static_cast<double>(cg_iterations.size());
+    std::printf("  implicit drag: %.1f CG iterations per step (largest %d)\n", mean, largest);
+    cg["mean"] = mean;
+    cg["max"] = largest;
+  }
   Json j = Json::object();
   j["scene"] = scene.type();
   j["particles"] = counts;
@@ -168,6 +189,8 @@ int run_benchmark(Scene& scene, const RunOptions& options) {
   split["integration_ms"] = t.integration * per;
   split["structure_ms"] = t.structure * per;
   j["per_step"] = split;
+  if (!cg_iterations.empty())
+    j["drag_cg_iterations"] = cg;
   fs::create_directories(options.output_dir);
   write_file_atomically((fs::path(options.output_dir) / "benchmark.json").string(),
                         j.dump() + "\n");

@@ -50,6 +50,12 @@ void MixtureParameters::declare(ParameterVisitor& v) {
          "grown by this much on every side holds it (additive Schwarz); 0 = disjoint blocks "
          "(block Jacobi).  An overlap pays for very small k (1e-9 m/s, after excavation), not at "
          "the default k; iteration counts and costs: docs/performance.md");
+  v.choice("drag_initial_guess", drag_initial_guess,
+           {{"previous", DragInitialGuess::previous}, {"galerkin", DragInitialGuess::galerkin}},
+           "Initial guess of the cg drag solve: previous (the kicked velocities plus the previous "
+           "step's drag acceleration) or galerkin (the energy-norm best combination of that and "
+           "the preconditioned right-hand side, two operator products more per step; fewer "
+           "iterations for very small k, not at the default k: docs/performance.md)");
   v.integer("max_iterations", max_iterations, Range::closed(1, 1e6),
             "Largest number of iterations of the implicit drag solve");
   v.real("min_water_completeness", min_water_completeness, "-", Range::closed(0.0, 1.0),
@@ -347,6 +353,8 @@ CgResult MixtureModel<dim>::solve_drag_system(const SoilPhase<dim>& soil,
     preconditioner_.build_diagonal(mass, kick, drag_.diagonal());
     report_.blocks = report_.largest_block = 0;
   }
+  if (params_.drag_initial_guess == DragInitialGuess::galerkin)
+    galerkin_initial_guess(mass, kick, b, u);
   const double target = params_.solver_tolerance * b_norm;
   const CgResult result =
       conjugate_gradients(ShiftedDragOperator<dim>{drag_, mass, kick}, preconditioner_, b, u,
@@ -358,6 +366,49 @@ CgResult MixtureModel<dim>::solve_drag_system(const SoilPhase<dim>& soil,
                            ", Mixture/solver_tolerance = " + format_real(params_.solver_tolerance) +
                            ").");
   return result;
+}
+
+template <int dim>
+void MixtureModel<dim>::galerkin_initial_guess(const std::vector<double>& mass, double kick,
+                                               const std::vector<Vec<dim>>& b,
+                                               std::vector<Vec<dim>>& u) const {
+  // The warm start carries the previous step's drag, but its error in the stiff relative motion
+  // is amplified by kick B^T D B (initial residuals up to 1e5 |b| at k = 1e-9 m/s), whereas
+  // P^-1 b is good there and poor in the slow co-moving motion: x1 u + x2 P^-1 b with
+  // [u.Au u.Az; z.Au z.Az] [x1; x2] = [u.b; z.b], z = P^-1 b.  Every sum runs over the unknowns
+  // in order (serially), so the result does not depend on the number of threads.
+  const std::size_t n = u.size();
+  const long nl = static_cast<long>(n);
+  const ShiftedDragOperator<dim> a{drag_, mass, kick};
+  std::vector<Vec<dim>> z(n), au(n), az(n);
+  std::vector<double> part_rz(preconditioner_.n_chunks()), part_rr(preconditioner_.n_chunks());
+#pragma omp parallel
+  {
+    typename BlockPreconditioner<dim>::Workspace workspace;
+    preconditioner_.update_and_apply([](std::size_t) {}, b, z, part_rz, part_rr, workspace);
+    a.prepare(u);
+#pragma omp for schedule(static)
+    for (long kk = 0; kk < nl; ++kk)
+      au[static_cast<std::size_t>(kk)] = a.row(static_cast<std::size_t>(kk), u);
+    a.prepare(z);
+#pragma omp for schedule(static)
+    for (long kk = 0; kk < nl; ++kk)
+      az[static_cast<std::size_t>(kk)] = a.row(static_cast<std::size_t>(kk), z);
+  }
+  double uau = 0.0, uaz = 0.0, zaz = 0.0, ub = 0.0, zb = 0.0;
+  for (std::size_t k = 0; k < n; ++k) {
+    uau += u[k].dot(au[k]);
+    uaz += u[k].dot(az[k]);
+    zaz += z[k].dot(az[k]);
+    ub += u[k].dot(b[k]);
+    zb += z[k].dot(b[k]);
+  }
+  const double det = uau * zaz - uaz * uaz;
+  if (!(det > 1e-12 * uau * zaz) || !std::isfinite(det))
+    return;
+  const double x1 = (ub * zaz - uaz * zb) / det, x2 = (uau * zb - uaz * ub) / det;
+  for (std::size_t k = 0; k < n; ++k)
+    u[k] = x1 * u[k] + x2 * z[k];
 }
 
 template class MixtureModel<2>;

@@ -96,6 +96,12 @@ enum class DragPreconditioner {
   jacobi ///< the diagonal
 };
 
+/// The initial guess of the CG drag solve.
+enum class DragInitialGuess {
+  previous, ///< v* + kick times the previous step's drag acceleration
+  galerkin  ///< the best combination (in the operator's energy norm) of that and P^-1 b
+};
+
 /// Parameters of the soil–water coupling (section "Mixture").
 struct MixtureParameters {
   double hydraulic_conductivity = 1e-5; ///< k [m/s]
@@ -107,8 +113,9 @@ struct MixtureParameters {
   /// pore-water particle with the soil particle it is closest to, each block's part of
   /// M + dt B^T D B inverted exactly; overlapping cells with drag_block_overlap > 0.
   DragPreconditioner drag_preconditioner = DragPreconditioner::block;
-  double drag_block_size = 2.0;        ///< edge of the preconditioner's cells [particle spacings]
-  double drag_block_overlap = 0.0;     ///< overlap of the cells [particle spacings]; 0: disjoint
+  double drag_block_size = 2.0;    ///< edge of the preconditioner's cells [particle spacings]
+  double drag_block_overlap = 0.0; ///< overlap of the cells [particle spacings]; 0: disjoint
+  DragInitialGuess drag_initial_guess = DragInitialGuess::previous;
   double min_porosity = 0.05;          ///< lower bound of the interpolated water porosity
   double min_water_completeness = 0.5; ///< lower bound of Omega in n = 1 - S / Omega
   double drag_factor = 0.5;            ///< explicit drag: dt <= factor * relaxation time
@@ -173,6 +180,11 @@ private:
                           const WallPhase<dim>& walls, const CellGrid<dim>& grid,
                           const CellList<dim>& water_cells, const CellList<dim>& soil_cells,
                           const WendlandC2<dim>& kernel);
+  /// DragInitialGuess::galerkin: replaces u by x1 u + x2 P^-1 b, the combination that minimises
+  /// the error in the energy norm of A = M + kick B^T D B (P the preconditioner, built);
+  /// leaves u as it is if the 2 x 2 Galerkin system is singular.
+  void galerkin_initial_guess(const std::vector<double>& mass, double kick,
+                              const std::vector<Vec<dim>>& b, std::vector<Vec<dim>>& u) const;
   /// Solves (M + kick B^T D B) u = b from the given u with the chosen solver; throws
   /// InstabilityError if the CG does not reach the tolerance.
   CgResult solve_drag_system(const SoilPhase<dim>& soil, const WaterPhase<dim>& water,

@@ -27,7 +27,8 @@ Block make_block(double k, double water_above = 0.0,
                  DragIntegration drag = DragIntegration::implicit,
                  DragSolver solver = DragSolver::cg,
                  DragPreconditioner preconditioner = DragPreconditioner::block,
-                 double block_size = 2.0, double block_overlap = 0.0) {
+                 double block_size = 2.0, double block_overlap = 0.0,
+                 DragInitialGuess guess = DragInitialGuess::previous) {
   Block b;
   KernelParameters kp;
   TimeSteppingParameters tp;
@@ -45,6 +46,7 @@ Block make_block(double k, double water_above = 0.0,
   mp.drag_preconditioner = preconditioner;
   mp.drag_block_size = block_size;
   mp.drag_block_overlap = block_overlap;
+  mp.drag_initial_guess = guess;
   s.soil_model = std::make_unique<SoilModel<2>>(sp, s.gravity(), b.dx);
   s.water_model = std::make_unique<WaterModel<2>>(wp, s.gravity(), 1.0 + water_above);
   s.mixture = std::make_unique<MixtureModel<2>>(mp, sp.grain_density, wp.reference_density, 9.81);
@@ -246,6 +248,49 @@ TEST_CASE("The CG drag solve agrees with the direct (LDL^T) solve", "[sph][mixtu
                             << iterations[2]);
   CHECK(iterations[0] * 3 < iterations[1]);
   CHECK(iterations[2] * 2 < iterations[0]);
+}
+
+TEST_CASE("The Galerkin initial guess gives the same drag solution in fewer iterations",
+          "[sph][mixture][drag]") {
+  // Random relative velocities and a stiff drag (k = 1e-6 m/s, dt = 1e-3 s), no previous drag:
+  // the start v* has its whole error in the stiff relative motion, which P^-1 b holds well; the
+  // energy-norm best combination of the two starts the CG closer.  Same answer as the direct
+  // solve to the CG tolerance, fewer iterations than from v*.
+  const DragInitialGuess guesses[2] = {DragInitialGuess::previous, DragInitialGuess::galerkin};
+  std::vector<Vec<2>> result[3];
+  int iterations[2] = {0, 0};
+  for (int k = 0; k < 3; ++k) {
+    auto b = make_block(1e-6, 0.2, DragIntegration::implicit,
+                        k < 2 ? DragSolver::cg : DragSolver::direct, DragPreconditioner::block, 2.0,
+                        0.0, guesses[k < 2 ? k : 0]);
+    auto& s = *b.sys;
+    std::uint64_t state = 12345;
+    auto rnd = [&]() {
+      state = state * 6364136223846793005ULL + 1442695040888963407ULL;
+      return static_cast<double>(state >> 11) / 9007199254740992.0 - 0.5;
+    };
+    for (auto& v : s.soil->v_half)
+      v = Vec<2>(rnd(), rnd());
+    for (auto& v : s.water->v_half)
+      v = Vec<2>(rnd(), rnd());
+    s.update_neighbours();
+    s.compute_rates();
+    s.mixture->solve_drag(*s.soil, *s.water, 1e-3);
+    if (k < 2)
+      iterations[k] = s.mixture->report().iterations;
+    result[k] = s.soil->v_half;
+    result[k].insert(result[k].end(), s.water->v_half.begin(), s.water->v_half.end());
+  }
+  for (int k = 0; k < 2; ++k) {
+    double diff = 0, scale = 0;
+    for (std::size_t i = 0; i < result[k].size(); ++i) {
+      diff = std::max(diff, (result[k][i] - result[2][i]).norm());
+      scale = std::max(scale, result[2][i].norm());
+    }
+    CHECK(diff < 1e-6 * std::max(scale, 1.0));
+  }
+  INFO("iterations: previous " << iterations[0] << ", galerkin " << iterations[1]);
+  CHECK(iterations[1] < iterations[0]);
 }
 
 TEST_CASE("Sparse water next to soil: the porosity bound Omega >= min_water_completeness",
