@@ -72,6 +72,23 @@ Vec<2> momentum(const ParticleSystem<2>& s) {
   return m;
 }
 
+/// Random half-step velocities (a fixed LCG sequence, the same for every call) and one implicit
+/// drag solve over dt = 1e-3 s.
+void solve_random_drag(ParticleSystem<2>& s) {
+  std::uint64_t state = 12345;
+  auto rnd = [&]() {
+    state = state * 6364136223846793005ULL + 1442695040888963407ULL;
+    return static_cast<double>(state >> 11) / 9007199254740992.0 - 0.5;
+  };
+  for (auto& v : s.soil->v_half)
+    v = Vec<2>(rnd(), rnd());
+  for (auto& v : s.water->v_half)
+    v = Vec<2>(rnd(), rnd());
+  s.update_neighbours();
+  s.compute_rates();
+  s.mixture->solve_drag(*s.soil, *s.water, 1e-3);
+}
+
 } // namespace
 
 TEST_CASE("Water porosity is the soil's inside, 1 in free water, and not biased at edges",
@@ -203,18 +220,7 @@ TEST_CASE("The CG drag solve agrees with the direct (LDL^T) solve", "[sph][mixtu
     auto b = make_block(1e-6, 0.2, DragIntegration::implicit, solvers[k], preconditioner_kinds[k],
                         block_size[k], overlap[k]);
     auto& s = *b.sys;
-    std::uint64_t state = 12345;
-    auto rnd = [&]() {
-      state = state * 6364136223846793005ULL + 1442695040888963407ULL;
-      return static_cast<double>(state >> 11) / 9007199254740992.0 - 0.5;
-    };
-    for (auto& v : s.soil->v_half)
-      v = Vec<2>(rnd(), rnd());
-    for (auto& v : s.water->v_half)
-      v = Vec<2>(rnd(), rnd());
-    s.update_neighbours();
-    s.compute_rates();
-    s.mixture->solve_drag(*s.soil, *s.water, 1e-3);
+    solve_random_drag(s);
     iterations[k] = s.mixture->report().iterations;
     blocks[k] = s.mixture->report().blocks;
     largest[k] = s.mixture->report().largest_block;
@@ -264,18 +270,7 @@ TEST_CASE("The Galerkin initial guess gives the same drag solution in fewer iter
                         k < 2 ? DragSolver::cg : DragSolver::direct, DragPreconditioner::block, 2.0,
                         0.0, guesses[k < 2 ? k : 0]);
     auto& s = *b.sys;
-    std::uint64_t state = 12345;
-    auto rnd = [&]() {
-      state = state * 6364136223846793005ULL + 1442695040888963407ULL;
-      return static_cast<double>(state >> 11) / 9007199254740992.0 - 0.5;
-    };
-    for (auto& v : s.soil->v_half)
-      v = Vec<2>(rnd(), rnd());
-    for (auto& v : s.water->v_half)
-      v = Vec<2>(rnd(), rnd());
-    s.update_neighbours();
-    s.compute_rates();
-    s.mixture->solve_drag(*s.soil, *s.water, 1e-3);
+    solve_random_drag(s);
     if (k < 2)
       iterations[k] = s.mixture->report().iterations;
     result[k] = s.soil->v_half;
