@@ -89,6 +89,15 @@ double pressure_uplift(const ContactSurface& surface,
 
 // ---- parameters -------------------------------------------------------------------------------
 
+const std::vector<std::pair<std::string, FrameMotionParameters::Buoyancy>>&
+FrameMotionParameters::buoyancy_options() {
+  static const std::vector<std::pair<std::string, Buoyancy>> options = {
+      {"contact", Buoyancy::contact},
+      {"hydrostatic", Buoyancy::hydrostatic},
+      {"given", Buoyancy::given}};
+  return options;
+}
+
 void FrameMotionParameters::declare(ParameterVisitor& v) {
   v.choice("mode", mode, {{"prescribed", Mode::prescribed}, {"free", Mode::free}},
            "motion of the structure frame: prescribed (the velocity schedule) or free "
@@ -114,10 +123,7 @@ void FrameMotionParameters::declare(ParameterVisitor& v) {
          "free mode: gravitational acceleration, acting in -y");
   v.real("jacking_force", jacking_force, "N/m", Range::any(),
          "free mode: force of the jacks (or ballast) on the frame, downward positive");
-  v.choice("buoyancy", buoyancy,
-           {{"contact", Buoyancy::contact},
-            {"hydrostatic", Buoyancy::hydrostatic},
-            {"given", Buoyancy::given}},
+  v.choice("buoyancy", buoyancy, buoyancy_options(),
            "free mode: buoyancy already in the water particles' contact forces (contact: "
            "nothing added), water_density g times the wall area below water_level "
            "(hydrostatic: for runs without water particles), or set by the scene at every step "

@@ -99,6 +99,8 @@ struct FrameMotionParameters {
   enum class Interpolation { constant, linear };
   /// The buoyancy in free mode (entry `buoyancy`): "contact", "hydrostatic" or "given".
   enum class Buoyancy { contact, hydrostatic, given };
+  /// The parameter-file names of Buoyancy (entry `buoyancy`).
+  static const std::vector<std::pair<std::string, Buoyancy>>& buoyancy_options();
 
   Mode mode = Mode::prescribed;                          ///< "prescribed" or "free"
   std::string velocity_schedule = "0:-1";                ///< time:velocity pairs [s:m/s]

@@ -27,15 +27,16 @@
 /// below the blade of width D and height epwp_box_height.
 ///
 /// Self-weight sinking (Structure/Motion/mode = free; docs/caisson.md, "Self-weight sinking"):
-/// the frame follows Newton's law M dv/dt = F_contact,y - M g - F_jack with M = Structure/density
-/// times the wall section (per m of wall, plane strain: the half model's one wall) plus
-/// Caisson/ballast; the water particles' contact forces carry the whole pore pressure (the
-/// buoyancy is not added again).  The excavation is then driven by a schedule
-/// (Caisson/excavation_control = interval or rate) of the inner soil level, never below the
-/// blade tip + excavation_level, with an optional pause; the run ends at final_depth or at
-/// Time/end_time.  The records split the vertical forces exactly into the weight G, the
-/// hydrostatic buoyancy F_w, the side friction R_f (outer, inner) and the blade resistance R_b
-/// (the soil's on bevel and tip, plus the water's contact force beyond F_w), so that
+/// the frame follows Newton's law M dv/dt = F_contact,y + F_b - M g - F_jack with M =
+/// Structure/density times the wall section (per m of wall, plane strain: the half model's one
+/// wall) plus Caisson/ballast; with Water/hydrostatic_split the water particles' contact forces
+/// carry only the excess pore pressure and the scene gives the hydrostatic buoyancy F_b
+/// (Structure/Motion/buoyancy = given), without it the contacts carry it (= contact).  The
+/// excavation is then driven by a schedule (Caisson/excavation_control = interval or rate) of the
+/// inner soil level, never below the blade tip + excavation_level, with an optional pause; the run
+/// ends at final_depth or at Time/end_time.  The records split the vertical forces exactly into the
+/// weight G, the hydrostatic buoyancy F_w, the side friction R_f (outer, inner) and the blade
+/// resistance R_b (the soil's on bevel and tip, plus the water's contact force beyond F_w), so that
 /// G - F_w - R_f - R_b = -M dv/dt at every step.
 
 #include <algorithm>
@@ -337,6 +338,14 @@ private:
 
   /// The excavation's driver (Caisson/excavation_control).
   enum class ExcavationControl { advance, interval, rate };
+  static const std::vector<std::pair<std::string, ExcavationControl>>&
+  excavation_control_options() {
+    static const std::vector<std::pair<std::string, ExcavationControl>> options = {
+        {"advance", ExcavationControl::advance},
+        {"interval", ExcavationControl::interval},
+        {"rate", ExcavationControl::rate}};
+    return options;
+  }
   /// The water level in the well while digging (Caisson/well_water): only "kept" (the water
   /// replenishment keeps the well connected to the outer water, eqs 26-28).
   enum class WellWater { kept };
@@ -578,10 +587,7 @@ void CaissonScene::declare_caisson(ParameterVisitor& v) {
   v.real("excavation_clearance", excavation_clearance_, "m", Range::non_negative(),
          "Soil within this distance of the inner face is left in place");
   v.flag("excavation", excavate_, "Excavate inside the well (false: sinking only)");
-  v.choice("excavation_control", excavation_control_,
-           {{"advance", ExcavationControl::advance},
-            {"interval", ExcavationControl::interval},
-            {"rate", ExcavationControl::rate}},
+  v.choice("excavation_control", excavation_control_, excavation_control_options(),
            "What drives the excavation: advance (every excavation_step of blade advance from "
            "excavation_start, down to excavation_level above the tip), interval (the inner soil "
            "level falls by excavation_step every excavation_interval) or rate (it falls at "
@@ -690,17 +696,15 @@ void CaissonScene::check_free_motion() const {
   const auto& m = structure_.motion;
   if (!free_motion()) {
     if (excavation_control_ != ExcavationControl::advance)
-      throw InputError(
-          "Parameter 'Caisson/excavation_control' = '" +
-          std::string(excavation_control_ == ExcavationControl::interval ? "interval" : "rate") +
-          "' needs Structure/Motion/mode = free (a prescribed caisson's excavation "
-          "follows its advance; allowed: advance).");
+      throw InputError("Parameter 'Caisson/excavation_control' = '" +
+                       choice_name(excavation_control_options(), excavation_control_) +
+                       "' needs Structure/Motion/mode = free (a prescribed caisson's excavation "
+                       "follows its advance; allowed: advance).");
     return;
   }
   using B = coupling::FrameMotionParameters::Buoyancy;
-  const std::string given = m.buoyancy == B::contact       ? "contact"
-                            : m.buoyancy == B::hydrostatic ? "hydrostatic"
-                                                           : "given";
+  const std::string given =
+      choice_name(coupling::FrameMotionParameters::buoyancy_options(), m.buoyancy);
   if (water_.hydrostatic_split && m.buoyancy != B::given)
     throw InputError("Parameter 'Structure/Motion/buoyancy' = '" + given +
                      "': with Water/hydrostatic_split = true the water particles' contact forces "
