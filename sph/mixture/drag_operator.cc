@@ -24,9 +24,6 @@ void DragOperator<dim>::begin(std::size_t n_soil, std::size_t n_water, int n_thr
     buffer.clear();
   counts_.assign(n_soil, 0);
   d_.assign(n_soil, 0.0);
-  wall_row_.clear();
-  wall_entries_.clear();
-  wall_counts_.clear();
 }
 
 template <int dim>
@@ -39,24 +36,13 @@ void DragOperator<dim>::set_soil_row(int thread, std::size_t i, const std::vecto
 }
 
 template <int dim>
-void DragOperator<dim>::add_wall_row(int wall, const std::vector<DragEntry>& row, double d) {
-  d_.push_back(d);
-  wall_row_.push_back(wall);
-  wall_counts_.push_back(static_cast<int>(row.size()));
-  wall_entries_.insert(wall_entries_.end(), row.begin(), row.end());
-}
-
-template <int dim>
 void DragOperator<dim>::finish() {
   const std::size_t ns = n_soil_, n_rows = d_.size();
   // Rows in order: the static schedule gives each thread a contiguous, increasing range of soil
-  // particles, so the thread buffers in thread order are the soil rows in order; the wall rows
-  // follow.
+  // particles, so the thread buffers in thread order are the soil rows in order.
   row_start_.assign(n_rows + 1, 0);
   for (std::size_t i = 0; i < ns; ++i)
     row_start_[i + 1] = row_start_[i] + counts_[i];
-  for (std::size_t r = 0; r < wall_row_.size(); ++r)
-    row_start_[ns + r + 1] = row_start_[ns + r] + wall_counts_[r];
   const auto n_entries = static_cast<std::size_t>(row_start_[n_rows]);
   col_.resize(n_entries);
   weight_.resize(n_entries);
@@ -71,7 +57,6 @@ void DragOperator<dim>::finish() {
   };
   for (const auto& buffer : row_buffers_)
     append(buffer);
-  append(wall_entries_);
   for (std::size_t i = 0; i < n_rows; ++i)
     for (int q = row_start_[i]; q < row_start_[i + 1]; ++q)
       entry_row_[static_cast<std::size_t>(q)] = static_cast<int>(i);

@@ -2,8 +2,8 @@
 /// @file
 /// The Darcy drag operator B^T D B of the mixture (sph/mixture/mixture.h gives its physics):
 /// B maps the velocities of all unknowns (the soil particles, then the water particles) to the
-/// relative velocities r at the drag points, one row per soil particle with water around it and
-/// one per wall dummy with soil and water around it; D = diag(V_i C_i) >= 0.
+/// relative velocities r at the drag points, one row per soil particle with water around it;
+/// D = diag(V_i C_i) >= 0.
 ///
 /// The mixture fills the rows (their weights are the two phases' Shepard interpolants); this
 /// class stores them row by row (CSR) and column by column (the transpose), both in an order
@@ -38,8 +38,6 @@ public:
   /// over i in a team of begin's n_threads threads (`thread` = omp_get_thread_num()): each
   /// thread then holds a contiguous, increasing range of rows, which finish() joins in order.
   void set_soil_row(int thread, std::size_t i, const std::vector<DragEntry>& row, double d);
-  /// Appends the row of wall dummy `wall` with the factor d (serially, after the soil rows).
-  void add_wall_row(int wall, const std::vector<DragEntry>& row, double d);
   /// Ends the assembly: the rows in order, the transpose and the diagonal of B^T D B.
   void finish();
 
@@ -110,10 +108,8 @@ private:
   }
 
   std::size_t n_soil_ = 0, n_unknowns_ = 0;
-  // B row by row: one row per soil particle, then one per wall dummy with soil and water around
-  // it (wall_row_[r - n_soil] is its wall index); columns k < n_soil are soil, k >= n_soil water
+  // B row by row: one row per soil particle; columns k < n_soil are soil, k >= n_soil water
   std::vector<int> row_start_, col_;
-  std::vector<int> wall_row_;
   std::vector<double> weight_;
   std::vector<double> d_; ///< D per row
   // the transpose: for every column, the indices into col_/weight_ of its entries, and rows
@@ -122,12 +118,10 @@ private:
   std::vector<double> transposed_weight_; ///< weight_ in column order
   std::vector<int> transposed_row_;       ///< the row of each entry, in column order
   mutable Vector r_;                      ///< scratch: D B x
-  // the assembly: each thread's soil rows, their lengths, the wall rows; the threads' buffers
+  // the assembly: each thread's soil rows and their lengths; the threads' buffers
   // are kept between steps (their growth by reallocation cost ~3% of the caisson step)
   std::vector<std::vector<DragEntry>> row_buffers_;
   std::vector<int> counts_;
-  std::vector<DragEntry> wall_entries_;
-  std::vector<int> wall_counts_;
 };
 
 /// M + kick B^T D B (M = diag(mass)), the operator of conjugate_gradients.

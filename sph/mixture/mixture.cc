@@ -61,6 +61,17 @@ void MixtureParameters::declare(ParameterVisitor& v) {
   v.real("min_water_completeness", min_water_completeness, "-", Range::closed(0.0, 1.0),
          "Lower bound of the water's kernel sum Omega = sum V W in the porosity n = 1 - S / "
          "Omega (0 = none); keeps sparse water next to lone soil particles from a false porosity");
+  v.choice("porosity_interpolation", porosity_interpolation,
+           {{"shepard", PorosityInterpolation::shepard},
+            {"kernel_ratio", PorosityInterpolation::kernel_ratio}},
+           "The porosity at the water particles: shepard (the soil's Shepard-averaged solid "
+           "fraction times its share of the support; independent of the offset of the two "
+           "lattices) or kernel_ratio (n = 1 - S / Omega, the ratio of the two kernel sums, "
+           "which ripples as the water moves through the soil lattice)");
+  v.real("soil_occupancy", soil_occupancy, "-", Range::open_closed(0.0, 1.0),
+         "shepard porosity: the soil's kernel sum over the water's at which the soil fills the "
+         "support (below it the solid fraction fades to the free water's 0); under the "
+         "lattice-offset ripple of the kernel sums (1.2% at h/dx = 1.3)");
   v.real("min_porosity", min_porosity, "-", Range::open(0.0, 1.0),
          "Lower bound of the porosity interpolated at the water particles");
   v.real("drag_factor", drag_factor, "-", Range::open_closed(0.0, 2.0),
@@ -102,12 +113,14 @@ void MixtureModel<dim>::update_porosity(WaterPhase<dim>& water, const SoilPhase<
 #pragma omp parallel for schedule(static)
   for (long ia = 0; ia < n; ++ia) {
     const auto a = static_cast<std::size_t>(ia);
-    double solid = 0.0, space = 0.0;
+    double solid = 0.0, space = 0.0, soil_space = 0.0;
     for_each_visible_neighbour(grid, soil_cells, water.x[a], a, kernel.support2(),
                                visibility<dim>(water, soil),
                                [&](int ji, const Vec<dim>&, double r2) {
                                  const auto i = static_cast<std::size_t>(ji);
-                                 solid += soil.m[i] * inv_rho_s * kernel.w(std::sqrt(r2));
+                                 const double wk = kernel.w(std::sqrt(r2));
+                                 solid += soil.m[i] * inv_rho_s * wk;
+                                 soil_space += soil.m[i] / soil.rho[i] * wk;
                                });
     for_each_visible_neighbour(grid, water_cells, water.x[a], a, kernel.support2(),
                                visibility<dim>(water, water),
@@ -122,15 +135,30 @@ void MixtureModel<dim>::update_porosity(WaterPhase<dim>& water, const SoilPhase<
     // false, arbitrarily small porosity (and so an arbitrarily large intrinsic density); a
     // flat wall or free surface leaves Omega near 0.5 or above, so the bound does not act there.
     const double omega = std::max(space, params_.min_water_completeness);
-    water.n[a] = (space > 0 && solid > 0) ? std::clamp(1.0 - solid / omega, n_min, 1.0) : 1.0;
+    if (space <= 0 || solid <= 0) {
+      water.n[a] = 1.0;
+    } else if (params_.porosity_interpolation == PorosityInterpolation::kernel_ratio) {
+      water.n[a] = std::clamp(1.0 - solid / omega, n_min, 1.0);
+    } else {
+      // shepard: the soil's solid fraction Shepard-averaged over its particles, times the
+      // soil's share of the support, full (1) once its kernel sum reaches soil_occupancy of the
+      // water's.  S / Omega itself follows the offset of the water lattice from the soil
+      // lattice (the Wendland sum at h/dx = 1.3 is 1.2% lower half a spacing off a lattice
+      // node), so water flowing through the skeleton saw a porosity ripple of 0.0035 per
+      // half spacing, a pressure K_f dn / n (docs/validation.md).
+      const double occupancy = std::min(1.0, soil_space / (params_.soil_occupancy * omega));
+      water.n[a] = std::clamp(1.0 - occupancy * solid / soil_space, n_min, 1.0);
+    }
   }
 }
 
 template <int dim>
-void MixtureModel<dim>::compute_pore_pressure(
-    SoilPhase<dim>& soil, const WaterPhase<dim>& water, const WallPhase<dim>* walls,
-    const CellGrid<dim>& grid, const CellList<dim>& water_cells, const CellList<dim>& soil_cells,
-    const WendlandC2<dim>& kernel, const WaterModel<dim>& water_model) {
+void MixtureModel<dim>::compute_pore_pressure(SoilPhase<dim>& soil, const WaterPhase<dim>& water,
+                                              const CellGrid<dim>& grid,
+                                              const CellList<dim>& water_cells,
+                                              const CellList<dim>& soil_cells,
+                                              const WendlandC2<dim>& kernel,
+                                              const WaterModel<dim>& water_model) {
   const std::size_t ns = soil.size();
   const long nsl = static_cast<long>(ns);
   soil.resize_fields(true);
@@ -195,60 +223,9 @@ void MixtureModel<dim>::compute_pore_pressure(
       drag_.set_soil_row(thread, i, row, vi * ni * ni * drag_coefficient);
     }
   }
-  if (walls != nullptr)
-    add_wall_drag_rows(soil, water, *walls, grid, water_cells, soil_cells, kernel);
   drag_.finish();
   report_.relaxation_time = drag_.relaxation_time(soil.m, water.m);
   report_.pairs = drag_.n_entries();
-}
-
-template <int dim>
-void MixtureModel<dim>::add_wall_drag_rows(const SoilPhase<dim>& soil, const WaterPhase<dim>& water,
-                                           const WallPhase<dim>& walls, const CellGrid<dim>& grid,
-                                           const CellList<dim>& water_cells,
-                                           const CellList<dim>& soil_cells,
-                                           const WendlandC2<dim>& kernel) {
-  // Serial: few and cheap.
-  const double inv_rho_s = 1.0 / grain_density_;
-  const double drag_coefficient = water_density_ * gravity_ / params_.hydraulic_conductivity;
-  const int ns = static_cast<int>(soil.size());
-  std::vector<DragEntry> row;
-  for (std::size_t w = 0; w < walls.size(); ++w) {
-    double soil_volume = 0.0, solid = 0.0;
-    for_each_neighbour(grid, soil_cells, walls.x[w], kernel.support2(),
-                       [&](int jj, const Vec<dim>&, double r2) {
-                         const auto j = static_cast<std::size_t>(jj);
-                         const double wk = kernel.w(std::sqrt(r2));
-                         soil_volume += soil.m[j] / soil.rho[j] * wk;
-                         solid += soil.m[j] * inv_rho_s * wk;
-                       });
-    if (soil_volume <= 0.0)
-      continue;
-    row.clear();
-    double water_sum = 0.0;
-    for_each_neighbour(grid, water_cells, walls.x[w], kernel.support2(),
-                       [&](int ja, const Vec<dim>&, double r2) {
-                         const auto a = static_cast<std::size_t>(ja);
-                         const double wk = water.m[a] / water.rho[a] * kernel.w(std::sqrt(r2));
-                         water_sum += wk;
-                         row.push_back({ns + ja, wk});
-                       });
-    if (water_sum <= 0.0)
-      continue;
-    normalise(row, 0, water_sum);
-    // the soil half: the soil's Shepard velocity at the dummy (the skeleton next to the wall)
-    const std::size_t first_soil = row.size();
-    for_each_neighbour(grid, soil_cells, walls.x[w], kernel.support2(),
-                       [&](int jj, const Vec<dim>&, double r2) {
-                         const auto j = static_cast<std::size_t>(jj);
-                         row.push_back({jj, soil.m[j] / soil.rho[j] * kernel.w(std::sqrt(r2))});
-                       });
-    normalise(row, first_soil, -soil_volume);
-    // D_w = V_w C with the porosity of the soil around the dummy
-    const double nw_soil = std::clamp(1.0 - solid / soil_volume, 0.0, 1.0);
-    drag_.add_wall_row(static_cast<int>(w), row,
-                       walls.volume[w] * nw_soil * nw_soil * drag_coefficient);
-  }
 }
 
 template <int dim>

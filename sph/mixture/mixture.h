@@ -40,12 +40,20 @@
 ///  momentum is conserved exactly, and D >= 0 makes the operator symmetric positive
 ///  semi-definite.
 ///
-/// Next to a wall the soil's kernel support is truncated and the pore water there would feel
-/// less drag than inside (a fast drainage path along every wall).  So every wall dummy with soil
-/// and water around it adds a row of the same form at its position, r_w = sum_a w_wa v_a -
-/// sum_j s_wj v_j, with D_w = V_w n_w^2 rho~_f g / k and the porosity of the soil around it: a
-/// drag point of the skeleton that continues behind the wall.  Its rows sum to zero as well,
-/// so the momentum stays exact.
+/// No drag rows at the wall dummies: the soil particles tile the mixture, so the total drag of a
+/// uniform relative flow is C r times the mixture's volume, walls or not.  (Earlier versions
+/// added a row at every wall dummy with soil and water around it, a skeleton continuing
+/// behind the wall: that was drag beyond the domain, and the Darcy flux of a consolidating
+/// column four particles wide between walls was 0.77 of k grad u / gamma_w; docs/validation.md.)
+///
+/// The porosity at a water particle (update_porosity, PorosityInterpolation::shepard): the
+/// soil's solid fraction, Shepard-averaged over its particles, times the soil's share of the
+/// support, min(1, Gamma_s / (soil_occupancy Omega)) with Gamma_s = sum_i V_i W_ai and Omega =
+/// sum_b V_b W_ab.  The paper's eq 15 is an unnormalised sum; the ratio n = 1 - S / Omega of
+/// the earlier versions (kernel_ratio) follows the offset of the water lattice from the soil
+/// lattice (the Wendland sum is 1.2% lower half a spacing off a node at h/dx = 1.3), so water
+/// flowing through the skeleton saw a porosity ripple of about 0.0035 per half spacing and a
+/// pressure K_f dn / n from it: the consolidating column drained 1.3-1.6 times too fast.
 ///
 /// The drag is integrated implicitly (DragIntegration::implicit, default): after the kick of the
 /// other forces, the half-level velocities of both phases solve
@@ -102,6 +110,13 @@ enum class DragInitialGuess {
   galerkin  ///< the best combination (in the operator's energy norm) of that and P^-1 b
 };
 
+/// How the porosity at a water particle is interpolated from the soil
+/// (MixtureModel::update_porosity).
+enum class PorosityInterpolation {
+  shepard,     ///< the soil's Shepard solid fraction times its share of the support
+  kernel_ratio ///< n = 1 - S / Omega (the ratio of the soil's solid and the water's kernel sums)
+};
+
 /// Parameters of the soil–water coupling (section "Mixture").
 struct MixtureParameters {
   double hydraulic_conductivity = 1e-5; ///< k [m/s]
@@ -116,7 +131,9 @@ struct MixtureParameters {
   double drag_block_size = 2.0;    ///< edge of the preconditioner's cells [particle spacings]
   double drag_block_overlap = 0.0; ///< overlap of the cells [particle spacings]; 0: disjoint
   DragInitialGuess drag_initial_guess = DragInitialGuess::previous;
-  double min_porosity = 0.05;          ///< lower bound of the interpolated water porosity
+  PorosityInterpolation porosity_interpolation = PorosityInterpolation::shepard; ///< water's n
+  double soil_occupancy = 0.95; ///< shepard porosity: soil/water kernel sum ratio of full soil
+  double min_porosity = 0.05;   ///< lower bound of the interpolated water porosity
   double min_water_completeness = 0.5; ///< lower bound of Omega in n = 1 - S / Omega
   double drag_factor = 0.5;            ///< explicit drag: dt <= factor * relaxation time
   double pore_water_diffusion = 0.0;   ///< fraction of delta-SPH kept in the pore water
@@ -157,9 +174,9 @@ public:
   /// (SoilPhase mixture fields) and the drag operator B, D.  `water_model` gives the
   /// hydrostatic reference of the excess pore pressure.
   void compute_pore_pressure(SoilPhase<dim>& soil, const WaterPhase<dim>& water,
-                             const WallPhase<dim>* walls, const CellGrid<dim>& grid,
-                             const CellList<dim>& water_cells, const CellList<dim>& soil_cells,
-                             const WendlandC2<dim>& kernel, const WaterModel<dim>& water_model);
+                             const CellGrid<dim>& grid, const CellList<dim>& water_cells,
+                             const CellList<dim>& soil_cells, const WendlandC2<dim>& kernel,
+                             const WaterModel<dim>& water_model);
 
   /// After both phases' own rates: the pore-pressure term of eq 18 in the soil's acceleration,
   /// and (explicit drag) the drag in both phases' accelerations.
@@ -175,11 +192,6 @@ public:
   const DragSolveReport& report() const { return report_; }
 
 private:
-  /// The drag rows of the wall dummies with soil and water around them.
-  void add_wall_drag_rows(const SoilPhase<dim>& soil, const WaterPhase<dim>& water,
-                          const WallPhase<dim>& walls, const CellGrid<dim>& grid,
-                          const CellList<dim>& water_cells, const CellList<dim>& soil_cells,
-                          const WendlandC2<dim>& kernel);
   /// DragInitialGuess::galerkin: replaces u by x1 u + x2 P^-1 b, the combination that minimises
   /// the error in the energy norm of A = M + kick B^T D B (P the preconditioner, built);
   /// leaves u as it is if the 2 x 2 Galerkin system is singular.

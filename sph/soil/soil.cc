@@ -239,6 +239,28 @@ void SoilModel<dim>::compute_artificial_stress(SoilPhase<dim>& s) const {
   }
 }
 
+namespace {
+
+/// A wall dummy's term of the soil's continuity sum, m_b (v_i - v_b) . grad W.  At a no-slip wall
+/// only motion towards or away from the wall changes the soil's density (sliding along the
+/// dummy lattice would pump density noise into the particles next to it).  The dummies of a
+/// slip or friction wall slide with the soil beside them (its extrapolated tangential velocity,
+/// the wall's normal one), as the water's do (walls.cc): with the normal motion alone their
+/// share of the divergence of a flow along the wall was lost, and a consolidating column four
+/// particles wide between free-slip walls got 14% less porosity change than its strain
+/// (docs/validation.md).
+template <int dim>
+double wall_density_rate(const WallPhase<dim>& wl, std::size_t b, const Vec<dim>& vi,
+                         const Vec<dim>& gw, double mb) {
+  const Vec<dim>& nb = wl.normal[b];
+  if (wl.slip[b] == static_cast<char>(WallSlip::no_slip))
+    return mb * (vi - wl.v_wall[b]).dot(nb) * nb.dot(gw);
+  const Vec<dim> v_cont = wl.soil_v[b] + (wl.v_wall[b] - wl.soil_v[b]).dot(nb) * nb;
+  return mb * (vi - v_cont).dot(gw);
+}
+
+} // namespace
+
 template <int dim>
 RateStatistics SoilModel<dim>::compute_rates(SoilPhase<dim>& s, const CellGrid<dim>& grid,
                                              const CellList<dim>& soil_cells,
@@ -337,30 +359,27 @@ RateStatistics SoilModel<dim>::compute_rates(SoilPhase<dim>& s, const CellGrid<d
 
       if (walls != nullptr) {
         const WallPhase<dim>& wl = *walls;
-        for_each_neighbour(
-            grid, *wall_cells, xi, support2, [&](int jw, const Vec<dim>& xij, double r2) {
-              const auto b = static_cast<std::size_t>(jw);
-              const double f = kernel.f(std::sqrt(r2));
-              const Vec<dim> gw = f * xij;
-              const Vec<dim> gi = li * gw;
-              const double rhob = wl.soil_rho[b];
-              const double mb = rhob * wl.volume[b];
-              const Vec<dim> vib = vi - wl.soil_v[b];
-              grad_v -= wl.volume[b] * (vib * gi.transpose());
-              support += wl.volume[b] * kernel.w(std::sqrt(r2));
-              // Only motion towards or away from the wall changes the
-              // soil's density: sliding along the wall's dummy lattice would
-              // otherwise pump density noise into the particles next to it.
-              drho += mb * (vi - wl.v_wall[b]).dot(wl.normal[b]) * wl.normal[b].dot(gw);
-              const double vx = vib.dot(xij);
-              double pi_ib = 0.0;
-              if (vx < 0.0) {
-                const double mu = h * vx / (r2 + eta2);
-                pi_ib = (-alpha * ci * mu + beta * mu * mu) / (0.5 * (rhoi + rhob));
-              }
-              const Mat<dim> sb = in_plane<dim>(wl.soil_stress[b]) / (rhob * rhob);
-              acc += mb * ((si + sb) * gi - pi_ib * gw);
-            });
+        for_each_neighbour(grid, *wall_cells, xi, support2,
+                           [&](int jw, const Vec<dim>& xij, double r2) {
+                             const auto b = static_cast<std::size_t>(jw);
+                             const double f = kernel.f(std::sqrt(r2));
+                             const Vec<dim> gw = f * xij;
+                             const Vec<dim> gi = li * gw;
+                             const double rhob = wl.soil_rho[b];
+                             const double mb = rhob * wl.volume[b];
+                             const Vec<dim> vib = vi - wl.soil_v[b];
+                             grad_v -= wl.volume[b] * (vib * gi.transpose());
+                             support += wl.volume[b] * kernel.w(std::sqrt(r2));
+                             drho += wall_density_rate(wl, b, vi, gw, mb);
+                             const double vx = vib.dot(xij);
+                             double pi_ib = 0.0;
+                             if (vx < 0.0) {
+                               const double mu = h * vx / (r2 + eta2);
+                               pi_ib = (-alpha * ci * mu + beta * mu * mu) / (0.5 * (rhoi + rhob));
+                             }
+                             const Mat<dim> sb = in_plane<dim>(wl.soil_stress[b]) / (rhob * rhob);
+                             acc += mb * ((si + sb) * gi - pi_ib * gw);
+                           });
       }
 
       acc += gravity_;

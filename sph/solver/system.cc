@@ -196,8 +196,8 @@ const SystemRates& ParticleSystem<dim>::compute_rates() {
                                               walls ? &wall_cells_ : nullptr, kernel_);
   }
   if (mixture)
-    mixture->compute_pore_pressure(*soil, *water, walls.get(), grid_, water_cells_, soil_cells_,
-                                   kernel_, *water_model);
+    mixture->compute_pore_pressure(*soil, *water, grid_, water_cells_, soil_cells_, kernel_,
+                                   *water_model);
   if (soil) {
     if (walls)
       soil_model->extrapolate_to_walls(*walls, *soil, grid_, soil_cells_, kernel_);

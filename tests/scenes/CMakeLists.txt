@@ -153,13 +153,14 @@ caisson_scene_test(saturated_column saturated_column.prm
         --expect "errors.sigma_h_rel_l2 < 0.03" --columns pwp_error,sigma_v_error
         --png saturated_column.png)
 # Terzaghi consolidation, 20 rows, to T_v = 0.2: u(z)/u0 (u0 of the carried load) against the
-# series, L2 in units of u0, bound 0.1 (measured 0.035, 0.050, 0.079 at T_v = 0.05, 0.1, 0.2);
-# the carried load within 10% of the applied one (measured 1.046).
+# series, L2 in units of u0, bound 0.05 (issue 13, item 5d; measured 0.039, 0.022, 0.019 at T_v =
+# 0.05, 0.1, 0.2 with the Shepard porosity and no wall drag rows; 0.035, 0.050, 0.079 before);
+# the carried load within 10% of the applied one (measured 1.053).
 caisson_scene_test(consolidation consolidation.prm
   SET Consolidation/end_time_factor=0.2 "Consolidation/compare_at=0.05,0.1,0.2"
       Output/particle_interval=1
-  CHECK --expect "errors.u_l2_Tv_0.05 < 0.1" --expect "errors.u_l2_Tv_0.1 < 0.1"
-        --expect "errors.u_l2_Tv_0.2 < 0.1" --expect "errors.U_l2 < 0.1"
+  CHECK --expect "errors.u_l2_Tv_0.05 < 0.05" --expect "errors.u_l2_Tv_0.1 < 0.05"
+        --expect "errors.u_l2_Tv_0.2 < 0.05" --expect "errors.U_l2 < 0.05"
         --expect "load_carried_over_applied < 1.1" --expect "load_carried_over_applied > 0.9"
         --columns T_v,U,U_reference --png consolidation.png)
 # The undrained oedometric split with the caisson's numerics (issue 13, items 5b and 5c;

@@ -288,6 +288,57 @@ TEST_CASE("The Galerkin initial guess gives the same drag solution in fewer iter
   CHECK(iterations[1] < iterations[0]);
 }
 
+TEST_CASE("Water porosity does not ripple as the water lattice moves through the soil lattice",
+          "[sph][mixture][porosity]") {
+  // Soil at rest on a square lattice, the water lattice shifted along y by 0, 1/4 and 1/2 of a
+  // spacing (water flowing through the skeleton passes through every offset).  The soil's
+  // porosity is 0.4 everywhere, so the water's must be 0.4 in the interior at every offset.
+  // Shepard (the default): the normalised solid fraction, exact to round-off.  The kernel ratio
+  // n = 1 - S / Omega follows the offset: the Wendland sum over a square lattice at h/dx = 1.3
+  // is 1.0105 on a node and 0.9989 half a spacing off it, so n = 1 - 0.6 * 0.9989 / 1.0105 =
+  // 0.4069 there (the ripple the consolidating column drained through, docs/validation.md).
+  for (const auto interpolation :
+       {PorosityInterpolation::shepard, PorosityInterpolation::kernel_ratio}) {
+    double worst_half = 0.0;
+    for (const double offset : {0.0, 0.25, 0.5}) {
+      const double dx = 0.05;
+      KernelParameters kp;
+      TimeSteppingParameters tp;
+      ParticleSystem<2> s(dx, kp, tp, Vec<2>(0, 0));
+      SoilParameters sp;
+      sp.porosity = 0.4;
+      WaterParameters wp;
+      MixtureParameters mp;
+      mp.porosity_interpolation = interpolation;
+      s.soil_model = std::make_unique<SoilModel<2>>(sp, s.gravity(), dx);
+      s.water_model = std::make_unique<WaterModel<2>>(wp, s.gravity(), 1.0);
+      s.mixture =
+          std::make_unique<MixtureModel<2>>(mp, sp.grain_density, wp.reference_density, 9.81);
+      s.soil = std::make_unique<SoilPhase<2>>();
+      s.water = std::make_unique<WaterPhase<2>>();
+      std::int64_t id = 0;
+      for (const auto& p : lattice_in_box<2>(Vec<2>(0, 0), Vec<2>(1, 1), dx))
+        s.soil->push_back(p, sp.dry_density() * dx * dx, sp.dry_density(), id++);
+      for (const auto& p : lattice_in_box<2>(Vec<2>(0, 0), Vec<2>(1, 1), dx))
+        s.water->push_back(p + Vec<2>(0, offset * dx), 400 * dx * dx, 400, id++);
+      s.initialise();
+      double worst = 0.0;
+      for (std::size_t a = 0; a < s.water->size(); ++a) {
+        const Vec<2>& x = s.water->x[a];
+        if (x[0] > 0.2 && x[0] < 0.8 && x[1] > 0.2 && x[1] < 0.8)
+          worst = std::max(worst, std::abs(s.water->n[a] - 0.4));
+      }
+      INFO("offset " << offset << " dx: largest |n - 0.4| inside " << worst);
+      if (interpolation == PorosityInterpolation::shepard)
+        CHECK(worst < 1e-12);
+      if (offset == 0.5)
+        worst_half = worst;
+    }
+    if (interpolation == PorosityInterpolation::kernel_ratio)
+      CHECK(worst_half == Approx(0.0069).margin(0.001)); // the ripple this test guards against
+  }
+}
+
 TEST_CASE("Sparse water next to soil: the porosity bound Omega >= min_water_completeness",
           "[sph][mixture][porosity]") {
   // One water particle just outside a soil block (no other water): its own kernel sum Omega is
@@ -307,6 +358,7 @@ TEST_CASE("Sparse water next to soil: the porosity bound Omega >= min_water_comp
     WaterParameters wp;
     MixtureParameters mp;
     mp.min_water_completeness = bound;
+    mp.porosity_interpolation = PorosityInterpolation::kernel_ratio; // the bound's formula
     s.soil_model = std::make_unique<SoilModel<2>>(sp, s.gravity(), dx);
     s.water_model = std::make_unique<WaterModel<2>>(wp, s.gravity(), 1.0);
     s.mixture = std::make_unique<MixtureModel<2>>(mp, sp.grain_density, wp.reference_density, 9.81);
