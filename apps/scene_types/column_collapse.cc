@@ -41,9 +41,9 @@ public:
              "Angle of the free face: 90 = a vertical column, less = a slope with its toe at x = "
              "width");
       v.choice("floor", floor_slip_,
-               sph::wall_slip_options(
-                   {sph::WallSlip::no_slip, sph::WallSlip::friction, sph::WallSlip::free_slip}),
-               "Condition of the soil on the floor (friction: Soil/wall_friction_angle)");
+               sph::wall_slip_options({sph::WallSlip::no_slip, sph::WallSlip::friction,
+                                       sph::WallSlip::free_slip, sph::WallSlip::coulomb}),
+               "Condition of the soil on the floor (friction, coulomb: Soil/wall_friction_angle)");
       v.real("static_threshold", threshold_, "-", Range::positive(),
              "A particle that moved less than this many dx belongs to the undisturbed wedge");
       v.real("toe_height", toe_height_, "-", Range::open(0.0, 1.0),

@@ -14,6 +14,8 @@ const char* wall_slip_name(WallSlip slip) {
     return "free_slip";
   case WallSlip::friction:
     return "friction";
+  case WallSlip::coulomb:
+    return "coulomb";
   }
   return "?";
 }

@@ -29,12 +29,16 @@ struct WaterPhase;
 template <int dim>
 class WaterModel;
 
-/// Boundary condition of a wall particle.  Water is frictionless on `friction` walls (it sees
-/// them as free-slip); soil slides on them with the Coulomb friction angle
-/// Soil/wall_friction_angle.
-enum class WallSlip : char { no_slip = 0, free_slip = 1, friction = 2 };
+/// Boundary condition of a wall particle.  Water is frictionless on `friction` and `coulomb`
+/// walls (it sees them as free-slip); soil slides on them with the Coulomb friction angle
+/// Soil/wall_friction_angle: on `friction` walls through the dummies' shear stress (capped at
+/// tan(delta) |sigma_nn| of the extrapolated stress), on `coulomb` walls through a contact
+/// force on each soil particle, tan(delta) times the normal force the wall exerts on it
+/// (the dummies are free-slip; sph/soil/soil.h).
+enum class WallSlip : char { no_slip = 0, free_slip = 1, friction = 2, coulomb = 3 };
 
-/// The name of a wall condition in a scene file: "no_slip", "free_slip" or "friction".
+/// The name of a wall condition in a scene file: "no_slip", "free_slip", "friction" or
+/// "coulomb".
 const char* wall_slip_name(WallSlip slip);
 /// The (name, condition) pairs of `slips`, in that order: the options of a scene's wall
 /// condition for ParameterVisitor::choice.

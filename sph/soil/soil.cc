@@ -283,6 +283,8 @@ RateStatistics SoilModel<dim>::compute_rates(SoilPhase<dim>& s, const CellGrid<d
   else
     std::fill(s.tensile.begin(), s.tensile.end(), 0);
 
+  s.wall_push.resize(s.size(), 0.0);
+  s.wall_push_normal.resize(s.size(), Vec<dim>::Zero());
   const Visibility<dim> vis = visibility<dim>(s, s);
   const bool near = corrected_near_ && s.near.size() == s.size();
   RateStatistics stats;
@@ -335,8 +337,11 @@ RateStatistics SoilModel<dim>::compute_rates(SoilPhase<dim>& s, const CellGrid<d
             acc += s.m[j] * term;
           });
 
+      double push = 0.0;
+      Vec<dim> push_normal = Vec<dim>::Zero();
       if (walls != nullptr) {
         const WallPhase<dim>& wl = *walls;
+        Vec<dim> acc_coulomb = Vec<dim>::Zero(); // the Coulomb dummies' share of acc
         for_each_neighbour(
             grid, *wall_cells, xi, support2, [&](int jw, const Vec<dim>& xij, double r2) {
               const auto b = static_cast<std::size_t>(jw);
@@ -359,9 +364,28 @@ RateStatistics SoilModel<dim>::compute_rates(SoilPhase<dim>& s, const CellGrid<d
                 pi_ib = (-alpha * ci * mu + beta * mu * mu) / (0.5 * (rhoi + rhob));
               }
               const Mat<dim> sb = in_plane<dim>(wl.soil_stress[b]) / (rhob * rhob);
-              acc += mb * ((si + sb) * gi - pi_ib * gw);
+              const Vec<dim> acc_b = mb * ((si + sb) * gi - pi_ib * gw);
+              if (wl.slip[b] == static_cast<char>(WallSlip::coulomb)) {
+                acc_coulomb += acc_b;
+                push_normal += kernel.w(std::sqrt(r2)) * wl.normal[b];
+              } else {
+                acc += acc_b;
+              }
             });
+        // A Coulomb wall pushes along its normal only; its friction comes in
+        // apply_wall_friction.  (Its tangential part, the particle's own shear stress sigma_i
+        // against the free-slip dummies, would be a second, uncapped friction: a block four
+        // rows thick slid with 1.2 tan(delta) g with it.)
+        const double nn = push_normal.norm();
+        if (nn > 0) {
+          push_normal /= nn;
+          const double a_n = acc_coulomb.dot(push_normal);
+          acc += a_n * push_normal;
+          push = std::max(0.0, a_n);
+        }
       }
+      s.wall_push[i] = push;
+      s.wall_push_normal[i] = push_normal;
 
       acc += gravity_;
       if (!s.a_ext.empty())
@@ -382,6 +406,32 @@ RateStatistics SoilModel<dim>::compute_rates(SoilPhase<dim>& s, const CellGrid<d
     stats.merge(local);
   }
   return stats;
+}
+
+template <int dim>
+void SoilModel<dim>::apply_wall_friction(SoilPhase<dim>& s, double dt_prev, double dt) const {
+  const double kick = 0.5 * (dt_prev + dt);
+  if (!(kick > 0) || s.wall_push.size() != s.size())
+    return;
+  const double tan_delta = std::tan(params_.wall_friction_angle * pi / 180.0);
+  const long n = static_cast<long>(s.size());
+#pragma omp parallel for schedule(static)
+  for (long ii = 0; ii < n; ++ii) {
+    const auto i = static_cast<std::size_t>(ii);
+    const double push = s.wall_push[i];
+    if (!(push > 0))
+      continue;
+    // The Coulomb walls are fixed: the slip is the particle's tangential velocity.
+    const Vec<dim>& nrm = s.wall_push_normal[i];
+    const Vec<dim> v_trial = s.v_half[i] + kick * s.a[i];
+    const Vec<dim> v_t = v_trial - v_trial.dot(nrm) * nrm;
+    Vec<dim> a_t = -v_t / kick; // stick: the friction that stops the slip in this kick (eq 21)
+    const double cap = tan_delta * push;
+    const double at = a_t.norm();
+    if (at > cap) // slip: Coulomb (eq 22)
+      a_t *= cap / at;
+    s.a[i] += a_t;
+  }
 }
 
 template <int dim>

@@ -27,6 +27,22 @@
 /// tau_c min(1, |v_t| / Soil/wall_slip_velocity) against the slip: the sliding friction of the
 /// wall's normal stress (weight term included), which a sheet of soil one or two particles
 /// thick cannot carry in its own stress (issue 14: the collapse's run-out sheet).
+///
+/// Coulomb walls (`coulomb`, issue 14 item 4): the dummies are free-slip (shear removed, the
+/// tangential velocity mirrored), their force on a soil particle i is kept only along the
+/// wall's normal, and i gets a Coulomb contact friction instead, the structure of the seed
+/// paper's eqs 21-22 with the wall's normal force in place of the penalty force:
+///   a_w,i = n_i . sum_b m_b ((sigma_i/rho_i^2 + sigma_b/rho_b^2) L_i grad_i W_ib
+///                             - Pi_ib grad_i W_ib)    (the wall's push on i, a_w,i n_i kept)
+///   a_n,i = max(0, a_w,i)
+///   a_t' = -v_t / dt_k,   v_t the tangential part of v_{n+1/2} + dt_k a_i  (stick)
+///   a_t  = a_t' capped at tan(delta) a_n,i                           (slip)
+/// with n_i the kernel-weighted normal of the Coulomb dummies in i's support and dt_k the
+/// leapfrog's kick (apply_wall_friction, after every other acceleration, before the kick).  The
+/// wall's normal force on the particles is the weight and overburden they carry (summed over
+/// the particles it is the basal normal force), whatever their own stress: a sheet one particle
+/// thick whose stress is at the cone's apex gets m g from the dummies' weight term and slides
+/// with the deceleration tan(delta) g, at any dx.
 
 #include <functional>
 #include <string>
@@ -97,6 +113,9 @@ struct SoilPhase : ParticleArrays<dim> {
   std::vector<double> porosity;      ///< 1 - rho / rho~_s [-]
   std::vector<Vec<dim>> grad_p;      ///< pore pressure gradient [Pa/m]
   std::vector<Vec<dim>> a_drag;      ///< drag acceleration of the last step [m/s^2]
+  // ---- Coulomb walls (WallSlip::coulomb; zero away from them) ----
+  std::vector<double> wall_push;          ///< a_n, the Coulomb walls' normal push [m/s^2]
+  std::vector<Vec<dim>> wall_push_normal; ///< n_i, their kernel-weighted unit normal
   // ---- a scene's external load (empty unless a scene sets it) ----
   std::vector<Vec<dim>> a_ext; ///< external acceleration (a surcharge) [m/s^2]
 
@@ -119,6 +138,8 @@ struct SoilPhase : ParticleArrays<dim> {
     f("porosity", porosity, kOutput);
     f("pore_pressure_gradient", grad_p, kScratch);
     f("drag_acceleration", a_drag, kState);
+    f("wall_push", wall_push, kScratch);
+    f("wall_push_normal", wall_push_normal, kScratch);
     f("external_acceleration", a_ext, kState);
   }
   /// Sizes the per-particle arrays that ParticleArrays::push_back does not (the mixture fields
@@ -141,6 +162,8 @@ struct SoilPhase : ParticleArrays<dim> {
     art_stress.resize(n, Mat<dim>::Zero());
     tensile.resize(n, 0);
     c.resize(n, 0.0);
+    wall_push.resize(n, 0.0);
+    wall_push_normal.resize(n, Vec<dim>::Zero());
   }
   /// Sets stress and stress_half of particle k (a prescribed initial state).
   void set_stress(std::size_t k, const Tensor3& s) {
@@ -183,6 +206,11 @@ public:
                                const CellList<dim>& soil_cells, const WallPhase<dim>* walls,
                                const CellList<dim>* wall_cells,
                                const WendlandC2<dim>& kernel) const;
+
+  /// The Coulomb walls' friction (file comment) added to s.a from s.wall_push of the last
+  /// compute_rates, for the kick (dt_prev + dt)/2: call after every other acceleration (the
+  /// structure's contact included), before the kick.  Does nothing without Coulomb walls.
+  void apply_wall_friction(SoilPhase<dim>& s, double dt_prev, double dt) const;
 
   /// The leapfrog stress update over the kick (dt_prev + dt)/2 with the velocity gradient of
   /// the last rate evaluation, and the predicted stress at the next integer level.

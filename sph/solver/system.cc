@@ -265,8 +265,11 @@ template <int dim>
 void ParticleSystem<dim>::integrate(double dt, const std::string& criterion) {
   const auto t0 = Clock::now();
   dt_criterion_ = criterion;
-  if (soil)
+  if (soil) {
     soil_model->update_stress(*soil, dt_prev_, dt);
+    if (walls) // the Coulomb walls' friction, after every other acceleration (the contact's)
+      soil_model->apply_wall_friction(*soil, dt_prev_, dt);
+  }
   if (water)
     leapfrog_kick(*water, dt_prev_, dt);
   if (soil)

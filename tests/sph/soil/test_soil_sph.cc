@@ -26,9 +26,8 @@ SoilParameters sand() {
 }
 
 std::unique_ptr<ParticleSystem<2>> soil_block(const SoilParameters& sp, double g, bool walls,
-                                              WallSlip slip = WallSlip::no_slip,
-                                              double width = 1.0, double depth = 1.0,
-                                              double dx = 0.05) {
+                                              WallSlip slip = WallSlip::no_slip, double width = 1.0,
+                                              double depth = 1.0, double dx = 0.05) {
   KernelParameters kp;
   TimeSteppingParameters tp;
   auto sys = std::make_unique<ParticleSystem<2>>(dx, kp, tp, Vec<2>(0, -g));
@@ -97,8 +96,7 @@ TEST_CASE("A geostatic soil block starts in equilibrium", "[sph][soil][geostatic
   // state is checked by the geostatic scene (ctest geostatic).
   const SoilParameters sp = sand();
   auto sys = soil_block(sp, 9.81, true, WallSlip::free_slip);
-  sys->soil_model->set_geostatic_stress(*sys->soil, 1.0, sp.dry_density() * 9.81,
-                                        sp.initial_k0());
+  sys->soil_model->set_geostatic_stress(*sys->soil, 1.0, sp.dry_density() * 9.81, sp.initial_k0());
   sys->initialise();
   const auto& s = *sys->soil;
   double interior = 0, walls = 0, top = 0;
@@ -171,4 +169,111 @@ TEST_CASE("Soil rates do not depend on the thread count", "[sph][soil][threads]"
     REQUIRE(one->soil->x[k] == two->soil->x[k]);
     REQUIRE(one->soil->stress[k] == two->soil->stress[k]);
   }
+}
+
+namespace {
+
+/// Bui et al.'s (2008) aluminium bars.
+SoilParameters aluminium_bars() {
+  SoilParameters p;
+  p.grain_density = 2650;
+  p.porosity = 0;
+  p.constitutive.youngs_modulus = 0.84e6;
+  p.constitutive.poisson_ratio = 0.3;
+  p.constitutive.friction_angle = 19.8;
+  p.wall_friction_angle = 19.8;
+  return p;
+}
+
+/// A layer of `rows` x 0.1 m of soil (rows of spacing dx, geostatic stress) sliding at v0 = 1
+/// m/s along a floor of condition `slip` (three rows of dummies, no side walls).  Returns the
+/// mass-weighted mean horizontal velocity at the times `at` (ascending) and, in `push`, the
+/// dt-weighted mean of the floor's normal push sum_i m_i a_n,i over the weight between the
+/// first two times.
+std::vector<double> slide(const SoilParameters& sp, WallSlip slip, double dx, int rows,
+                          const std::vector<double>& at, double& push) {
+  const double g = 9.81;
+  KernelParameters kp;
+  TimeSteppingParameters tp;
+  ParticleSystem<2> sys(dx, kp, tp, Vec<2>(0, -g));
+  sys.soil_model = std::make_unique<SoilModel<2>>(sp, sys.gravity(), dx);
+  sys.soil = std::make_unique<SoilPhase<2>>();
+  std::int64_t id = 0;
+  const double rho = sp.dry_density();
+  for (const auto& p : lattice_in_box<2>(Vec<2>(0, 0), Vec<2>(0.1, rows * dx), dx))
+    sys.soil->push_back(p, rho * dx * dx, rho, id++);
+  sys.soil->resize_fields();
+  auto& s = *sys.soil;
+  for (std::size_t k = 0; k < s.size(); ++k)
+    s.v[k] = s.v_half[k] = Vec<2>(1.0, 0.0);
+  sys.soil_model->set_geostatic_stress(s, rows * dx, rho * g, sp.initial_k0());
+  sys.walls = std::make_unique<WallPhase<2>>();
+  for (int k = 0; k < 3; ++k)
+    for (double x = -0.1 + 0.5 * dx; x < 0.7; x += dx)
+      sys.walls->push_back(Vec<2>(x, -(k + 0.5) * dx), Vec<2>(0, 1), dx * dx, slip, id++);
+  sys.initialise();
+  std::vector<double> mean;
+  double push_dt = 0, time = 0;
+  for (std::size_t n = 0; n < at.size(); ++n) {
+    while (sys.time() < at[n]) {
+      sys.update_neighbours();
+      sys.compute_rates();
+      const double dt = sys.choose_time_step().dt;
+      if (n == 1) {
+        double f = 0, mass = 0;
+        for (std::size_t k = 0; k < s.size(); ++k) {
+          f += s.m[k] * s.wall_push[k];
+          mass += s.m[k];
+        }
+        push_dt += f / (mass * g) * dt;
+        time += dt;
+      }
+      sys.integrate(dt);
+    }
+    double mv = 0, m = 0;
+    for (std::size_t k = 0; k < s.size(); ++k) {
+      mv += s.m[k] * s.v[k][0];
+      m += s.m[k];
+    }
+    mean.push_back(mv / m);
+  }
+  push = time > 0 ? push_dt / time : 0.0;
+  return mean;
+}
+
+} // namespace
+
+TEST_CASE("A soil layer slides on a Coulomb floor at the deceleration tan(delta) g",
+          "[sph][soil][walls][coulomb]") {
+  // Aluminium bars on a floor with delta = 19.8 deg: the layer slides from v0 = 1 m/s and
+  // decelerates at tan(delta) g = 3.53 m/s^2 (stopping at 0.28 s), measured as the mean
+  // velocity's drop between 0.05 and 0.15 s (after the start-up transient of the vertical
+  // equilibrium), for a sheet one particle thick (its stress ~0, the issue-14 run-out sheet)
+  // and a layer four rows thick, at dx = 5 and 2.5 mm.  Measured within 0.8% (the floor's push
+  // is the weight within 0.5% over that window, the vertical oscillation averaged); the bound
+  // is 3%.  The floor's tangential force is only the friction: with the dummies' tangential
+  // share kept (the particle's own shear stress against the free-slip dummies) the four-row
+  // layer decelerated at 1.2 tan(delta) g; the stress-based `friction` floor gives
+  // 0.67-0.73 tan(delta) g for it, the no-slip floor 0.93-1.07 (it brakes by its stress and the
+  // artificial viscosity, not by Coulomb).  After it stops the layer sticks (no creep): at
+  // 0.4 s its mean speed is below 1 mm/s (measured 0.5 mm/s and less).
+  const double decel = std::tan(19.8 * M_PI / 180) * 9.81;
+  SoilParameters sp = aluminium_bars();
+  for (int rows : {1, 4})
+    for (double dx : {0.005, 0.0025}) {
+      double push = 0;
+      const auto v = slide(sp, WallSlip::coulomb, dx, rows, {0.05, 0.15, 0.4}, push);
+      const double measured = (v[0] - v[1]) / 0.1;
+      INFO("rows " << rows << " dx " << dx << ": mean v " << v[0] << " " << v[1] << " " << v[2]
+                   << ", deceleration " << measured << " against " << decel << ", push/weight "
+                   << push);
+      CHECK(std::abs(measured - decel) < 0.03 * decel);
+      CHECK(std::abs(push - 1.0) < 0.02);
+      CHECK(std::abs(v[2]) < 1e-3);
+    }
+  // Without friction (delta = 0) the layer keeps its speed.
+  sp.wall_friction_angle = 0;
+  double push = 0;
+  const auto v = slide(sp, WallSlip::coulomb, 0.005, 4, {0.05, 0.15}, push);
+  CHECK(std::abs(v[1] - 1.0) < 0.01);
 }
