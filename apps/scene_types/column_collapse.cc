@@ -270,7 +270,7 @@ private:
 
   double width_ = 0.2, height_ = 0.1, floor_ = 0.6, dx_ = 0.002, slope_ = 90, threshold_ = 1.0,
          toe_height_ = 0.1;
-  sph::WallSlip floor_slip_ = sph::WallSlip::no_slip;
+  sph::WallSlip floor_slip_ = sph::WallSlip::coulomb;
   double initial_angle_ = NAN, initial_angle_time_ = NAN;
   sph::SoilParameters soil_;
 };

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include <Eigen/Eigenvalues>
 
@@ -285,6 +286,7 @@ RateStatistics SoilModel<dim>::compute_rates(SoilPhase<dim>& s, const CellGrid<d
 
   s.wall_push.resize(s.size(), 0.0);
   s.wall_push_normal.resize(s.size(), Vec<dim>::Zero());
+  s.wall_gap.resize(s.size(), 0.0);
   const Visibility<dim> vis = visibility<dim>(s, s);
   const bool near = corrected_near_ && s.near.size() == s.size();
   RateStatistics stats;
@@ -337,7 +339,7 @@ RateStatistics SoilModel<dim>::compute_rates(SoilPhase<dim>& s, const CellGrid<d
             acc += s.m[j] * term;
           });
 
-      double push = 0.0;
+      double push = 0.0, gap = std::numeric_limits<double>::infinity();
       Vec<dim> push_normal = Vec<dim>::Zero();
       if (walls != nullptr) {
         const WallPhase<dim>& wl = *walls;
@@ -368,6 +370,7 @@ RateStatistics SoilModel<dim>::compute_rates(SoilPhase<dim>& s, const CellGrid<d
               if (wl.slip[b] == static_cast<char>(WallSlip::coulomb)) {
                 acc_coulomb += acc_b;
                 push_normal += kernel.w(std::sqrt(r2)) * wl.normal[b];
+                gap = std::min(gap, xij.dot(wl.normal[b]) - 0.5 * dx_);
               } else {
                 acc += acc_b;
               }
@@ -386,6 +389,7 @@ RateStatistics SoilModel<dim>::compute_rates(SoilPhase<dim>& s, const CellGrid<d
       }
       s.wall_push[i] = push;
       s.wall_push_normal[i] = push_normal;
+      s.wall_gap[i] = gap;
 
       acc += gravity_;
       if (!s.a_ext.empty())
@@ -414,16 +418,27 @@ void SoilModel<dim>::apply_wall_friction(SoilPhase<dim>& s, double dt_prev, doub
   if (!(kick > 0) || s.wall_push.size() != s.size())
     return;
   const double tan_delta = std::tan(params_.wall_friction_angle * pi / 180.0);
+  const double d0 = kWallContactDistance * dx_;
   const long n = static_cast<long>(s.size());
 #pragma omp parallel for schedule(static)
   for (long ii = 0; ii < n; ++ii) {
     const auto i = static_cast<std::size_t>(ii);
-    const double push = s.wall_push[i];
+    const Vec<dim>& nrm = s.wall_push_normal[i];
+    if (nrm.squaredNorm() == 0)
+      continue; // no Coulomb wall in the support
+    // The Coulomb walls are fixed: the slip is the particle's tangential velocity.
+    Vec<dim> v_trial = s.v_half[i] + kick * s.a[i];
+    double push = s.wall_push[i];
+    // No penetration (eq 20): the predicted gap kept at d0 or more.
+    const double d_pred = s.wall_gap[i] + dt * v_trial.dot(nrm);
+    if (d_pred < d0) {
+      const double a_n = (1.0 - kWallResidualPenetration) * (d0 - d_pred) / (dt * kick);
+      s.a[i] += a_n * nrm;
+      v_trial += kick * a_n * nrm;
+      push += a_n;
+    }
     if (!(push > 0))
       continue;
-    // The Coulomb walls are fixed: the slip is the particle's tangential velocity.
-    const Vec<dim>& nrm = s.wall_push_normal[i];
-    const Vec<dim> v_trial = s.v_half[i] + kick * s.a[i];
     const Vec<dim> v_t = v_trial - v_trial.dot(nrm) * nrm;
     Vec<dim> a_t = -v_t / kick; // stick: the friction that stops the slip in this kick (eq 21)
     const double cap = tan_delta * push;

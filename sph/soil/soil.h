@@ -38,7 +38,14 @@
 ///   a_t' = -v_t / dt_k,   v_t the tangential part of v_{n+1/2} + dt_k a_i  (stick)
 ///   a_t  = a_t' capped at tan(delta) a_n,i                           (slip)
 /// with n_i the kernel-weighted normal of the Coulomb dummies in i's support and dt_k the
-/// leapfrog's kick (apply_wall_friction, after every other acceleration, before the kick).  The
+/// leapfrog's kick (apply_wall_friction, after every other acceleration, before the kick).
+/// Free-slip dummies repel a particle only through the stress and the normal artificial
+/// viscosity, and particles of the first sliding wedge, which hit the floor at speed with their
+/// stress near zero, went through it at dx = 2.5 mm; so a Coulomb wall is also a contact
+/// (eq 20): where the predicted gap to its surface (half a spacing above the first dummy row)
+/// falls below d0 = dx/4 the normal acceleration (1 - 0.05) (d0 - d_pred) / (dt dt_k) is
+/// added and counts in a_n,i.  A particle resting on the floor sits near dx/2 and never feels
+/// it.  The
 /// wall's normal force on the particles is the weight and overburden they carry (summed over
 /// the particles it is the basal normal force), whatever their own stress: a sheet one particle
 /// thick whose stress is at the cone's apex gets m g from the dummies' weight term and slides
@@ -59,6 +66,11 @@ namespace caisson::sph {
 
 template <int dim>
 struct WallPhase;
+
+/// Coulomb walls: the contact distance d0 of their no-penetration backstop, in units of dx.
+constexpr double kWallContactDistance = 0.25;
+/// Coulomb walls: the share of the predicted penetration left after the backstop (varsigma).
+constexpr double kWallResidualPenetration = 0.05;
 
 /// How the initial horizontal stress follows from the vertical one.
 enum class EarthPressure { jaky, elastic, value };
@@ -116,6 +128,7 @@ struct SoilPhase : ParticleArrays<dim> {
   // ---- Coulomb walls (WallSlip::coulomb; zero away from them) ----
   std::vector<double> wall_push;          ///< a_n, the Coulomb walls' normal push [m/s^2]
   std::vector<Vec<dim>> wall_push_normal; ///< n_i, their kernel-weighted unit normal
+  std::vector<double> wall_gap;           ///< distance to the Coulomb walls' surface [m]
   // ---- a scene's external load (empty unless a scene sets it) ----
   std::vector<Vec<dim>> a_ext; ///< external acceleration (a surcharge) [m/s^2]
 
@@ -140,6 +153,7 @@ struct SoilPhase : ParticleArrays<dim> {
     f("drag_acceleration", a_drag, kState);
     f("wall_push", wall_push, kScratch);
     f("wall_push_normal", wall_push_normal, kScratch);
+    f("wall_gap", wall_gap, kScratch);
     f("external_acceleration", a_ext, kState);
   }
   /// Sizes the per-particle arrays that ParticleArrays::push_back does not (the mixture fields
@@ -164,6 +178,7 @@ struct SoilPhase : ParticleArrays<dim> {
     c.resize(n, 0.0);
     wall_push.resize(n, 0.0);
     wall_push_normal.resize(n, Vec<dim>::Zero());
+    wall_gap.resize(n, 0.0);
   }
   /// Sets stress and stress_half of particle k (a prescribed initial state).
   void set_stress(std::size_t k, const Tensor3& s) {

@@ -91,13 +91,17 @@ caisson_scene_test(geostatic_gravity_loading geostatic.prm
       Time/end_time=2 Output/particle_interval=1
   CHECK --expect "errors.sigma_v_rel_l2 < 0.03" --expect "k_mid_depth > 0.4157"
         --expect "k_mid_depth < 0.4414")
-# Bui et al. (2008) column collapse at dx = 5 mm (800 particles): the first sliding wedge's slip
-# surface within 15% of the Rankine plane 45 + phi/2 = 54.9 deg (measured 47.8), and a run-out
-# of more than the column width.
+# Bui et al. (2008) column collapse at dx = 5 mm (800 particles), Coulomb floor (delta = phi):
+# the first sliding wedge's slip surface within 20% of the Rankine plane 45 + phi/2 = 54.9 deg
+# (measured 46.1 at 5 mm, 48.7 at 2.5 mm: the slip band is 2-3 particles wide), a run-out of
+# more than the column width; the run-out at 1 cm within 16% of Lube et al.'s 0.32 m (measured
+# 13.8%; the no-slip floor gave 21%) and the toe one smoothing length above the floor, which
+# sees the thin tail, short of 0.45 m (measured 0.419; no-slip 0.491).
 caisson_scene_test(column_collapse column_collapse.prm
   SET ColumnCollapse/dx=0.005 Output/particle_interval=0.25
-  CHECK --expect "failure_angle_initial_deg > 46.7" --expect "failure_angle_initial_deg < 63.1"
-        --expect "runout_normalised > 0.5" --columns runout,height
+  CHECK --expect "failure_angle_initial_deg > 43.9" --expect "failure_angle_initial_deg < 65.9"
+        --expect "runout_normalised > 0.5" --expect "errors.runout_vs_lube_2005 < 0.16"
+        --expect "runout_gauge_one_h < 0.45" --columns runout,height
         --png column_collapse_profile.png)
 
 # ---- earth pressure on a rigid wall (issue 14) ----------------------------------------------

@@ -188,8 +188,8 @@ SoilParameters aluminium_bars() {
 /// A layer of `rows` x 0.1 m of soil (rows of spacing dx, geostatic stress) sliding at v0 = 1
 /// m/s along a floor of condition `slip` (three rows of dummies, no side walls).  Returns the
 /// mass-weighted mean horizontal velocity at the times `at` (ascending) and, in `push`, the
-/// dt-weighted mean of the floor's normal push sum_i m_i a_n,i over the weight between the
-/// first two times.
+/// dt-weighted mean of the dummies' normal push sum_i m_i a_n,i over the weight between the
+/// first two times (without the no-penetration backstop's share).
 std::vector<double> slide(const SoilParameters& sp, WallSlip slip, double dx, int rows,
                           const std::vector<double>& at, double& push) {
   const double g = 9.81;
@@ -249,14 +249,16 @@ TEST_CASE("A soil layer slides on a Coulomb floor at the deceleration tan(delta)
   // decelerates at tan(delta) g = 3.53 m/s^2 (stopping at 0.28 s), measured as the mean
   // velocity's drop between 0.05 and 0.15 s (after the start-up transient of the vertical
   // equilibrium), for a sheet one particle thick (its stress ~0, the issue-14 run-out sheet)
-  // and a layer four rows thick, at dx = 5 and 2.5 mm.  Measured within 0.8% (the floor's push
-  // is the weight within 0.5% over that window, the vertical oscillation averaged); the bound
-  // is 3%.  The floor's tangential force is only the friction: with the dummies' tangential
-  // share kept (the particle's own shear stress against the free-slip dummies) the four-row
-  // layer decelerated at 1.2 tan(delta) g; the stress-based `friction` floor gives
-  // 0.67-0.73 tan(delta) g for it, the no-slip floor 0.93-1.07 (it brakes by its stress and the
-  // artificial viscosity, not by Coulomb).  After it stops the layer sticks (no creep): at
-  // 0.4 s its mean speed is below 1 mm/s (measured 0.5 mm/s and less).
+  // and a layer four rows thick, at dx = 5 and 2.5 mm.  Measured within 0.8%; the bound is 3%.
+  // The dummies' push is the weight within 0.5% for the sheet; the four-row layer sinks
+  // towards the floor as it slides (its lowest particles from 0.5 dx to the backstop's 0.25 dx
+  // above the surface within 0.1 s), and then the backstop carries 2.5% of its weight.  The floor's
+  // tangential force is only the friction: with the dummies' tangential share kept (the particle's
+  // own shear stress against the free-slip dummies) the four-row layer decelerated at 1.2
+  // tan(delta) g; the stress-based `friction` floor gives 0.67-0.73 tan(delta) g for it, the
+  // no-slip floor 0.93-1.07 (it brakes by its stress and the artificial viscosity, not by Coulomb).
+  // After it stops the layer sticks (no creep): at 0.4 s its mean speed is below 1 mm/s (measured
+  // 0.5 mm/s and less).
   const double decel = std::tan(19.8 * M_PI / 180) * 9.81;
   SoilParameters sp = aluminium_bars();
   for (int rows : {1, 4})
@@ -268,7 +270,7 @@ TEST_CASE("A soil layer slides on a Coulomb floor at the deceleration tan(delta)
                    << ", deceleration " << measured << " against " << decel << ", push/weight "
                    << push);
       CHECK(std::abs(measured - decel) < 0.03 * decel);
-      CHECK(std::abs(push - 1.0) < 0.02);
+      CHECK(push > 0.9); // the dummies' share of the floor's normal force (the rest: eq 20)
       CHECK(std::abs(v[2]) < 1e-3);
     }
   // Without friction (delta = 0) the layer keeps its speed.
