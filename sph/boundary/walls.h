@@ -34,7 +34,8 @@ class WaterModel;
 /// Soil/wall_friction_angle: on `friction` walls through the dummies' shear stress (capped at
 /// tan(delta) |sigma_nn| of the extrapolated stress), on `coulomb` walls through a contact
 /// force on each soil particle, tan(delta) times the normal force the wall exerts on it
-/// (the dummies are free-slip; sph/soil/soil.h).
+/// (the dummies are free-slip; sph/soil/soil.h; fixed walls only: the slip is the particle's
+/// own tangential velocity).
 enum class WallSlip : char { no_slip = 0, free_slip = 1, friction = 2, coulomb = 3 };
 
 /// The name of a wall condition in a scene file: "no_slip", "free_slip", "friction" or

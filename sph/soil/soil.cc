@@ -52,6 +52,38 @@ Mat<dim> artificial_stress(const Mat<dim>& sigma, double rho, double eps) {
   }
 }
 
+/// The Coulomb dummies' share of a soil particle's wall sum (WallSlip::coulomb,
+/// sph/soil/soil.h): their acceleration, kernel-weighted normal and the gap to their surface.
+template <int dim>
+struct CoulombWallSum {
+  Vec<dim> acc = Vec<dim>::Zero();
+  Vec<dim> normal = Vec<dim>::Zero();
+  double gap = std::numeric_limits<double>::infinity();
+
+  void add(const Vec<dim>& acc_b, const Vec<dim>& n_b, double w, double distance) {
+    acc += acc_b;
+    normal += w * n_b;
+    gap = std::min(gap, distance);
+  }
+  /// Adds the push along the mean normal to acc_i and writes the particle's Coulomb fields.  A
+  /// Coulomb wall pushes along its normal only; its friction comes in apply_wall_friction.
+  /// (Its tangential part, the particle's own shear stress sigma_i against the free-slip
+  /// dummies, would be a second, uncapped friction: a block four rows thick slid with
+  /// 1.2 tan(delta) g with it.)
+  void finish(Vec<dim>& acc_i, double& push, Vec<dim>& n, double& gap_out) const {
+    push = 0.0;
+    n = Vec<dim>::Zero();
+    gap_out = gap;
+    const double nn = normal.norm();
+    if (!(nn > 0))
+      return;
+    n = normal / nn;
+    const double a_n = acc.dot(n);
+    acc_i += a_n * n;
+    push = std::max(0.0, a_n);
+  }
+};
+
 } // namespace
 
 void SoilParameters::declare(ParameterVisitor& v) {
@@ -339,11 +371,9 @@ RateStatistics SoilModel<dim>::compute_rates(SoilPhase<dim>& s, const CellGrid<d
             acc += s.m[j] * term;
           });
 
-      double push = 0.0, gap = std::numeric_limits<double>::infinity();
-      Vec<dim> push_normal = Vec<dim>::Zero();
+      CoulombWallSum<dim> coulomb;
       if (walls != nullptr) {
         const WallPhase<dim>& wl = *walls;
-        Vec<dim> acc_coulomb = Vec<dim>::Zero(); // the Coulomb dummies' share of acc
         for_each_neighbour(
             grid, *wall_cells, xi, support2, [&](int jw, const Vec<dim>& xij, double r2) {
               const auto b = static_cast<std::size_t>(jw);
@@ -367,29 +397,14 @@ RateStatistics SoilModel<dim>::compute_rates(SoilPhase<dim>& s, const CellGrid<d
               }
               const Mat<dim> sb = in_plane<dim>(wl.soil_stress[b]) / (rhob * rhob);
               const Vec<dim> acc_b = mb * ((si + sb) * gi - pi_ib * gw);
-              if (wl.slip[b] == static_cast<char>(WallSlip::coulomb)) {
-                acc_coulomb += acc_b;
-                push_normal += kernel.w(std::sqrt(r2)) * wl.normal[b];
-                gap = std::min(gap, xij.dot(wl.normal[b]) - 0.5 * dx_);
-              } else {
+              if (wl.slip[b] == static_cast<char>(WallSlip::coulomb))
+                coulomb.add(acc_b, wl.normal[b], kernel.w(std::sqrt(r2)),
+                            xij.dot(wl.normal[b]) - 0.5 * dx_);
+              else
                 acc += acc_b;
-              }
             });
-        // A Coulomb wall pushes along its normal only; its friction comes in
-        // apply_wall_friction.  (Its tangential part, the particle's own shear stress sigma_i
-        // against the free-slip dummies, would be a second, uncapped friction: a block four
-        // rows thick slid with 1.2 tan(delta) g with it.)
-        const double nn = push_normal.norm();
-        if (nn > 0) {
-          push_normal /= nn;
-          const double a_n = acc_coulomb.dot(push_normal);
-          acc += a_n * push_normal;
-          push = std::max(0.0, a_n);
-        }
       }
-      s.wall_push[i] = push;
-      s.wall_push_normal[i] = push_normal;
-      s.wall_gap[i] = gap;
+      coulomb.finish(acc, s.wall_push[i], s.wall_push_normal[i], s.wall_gap[i]);
 
       acc += gravity_;
       if (!s.a_ext.empty())
