@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include <Eigen/Eigenvalues>
 
@@ -50,6 +51,38 @@ Mat<dim> artificial_stress(const Mat<dim>& sigma, double rho, double eps) {
     return es.eigenvectors() * rv.asDiagonal() * es.eigenvectors().transpose();
   }
 }
+
+/// The Coulomb dummies' share of a soil particle's wall sum (WallSlip::coulomb,
+/// sph/soil/soil.h): their acceleration, kernel-weighted normal and the gap to their surface.
+template <int dim>
+struct CoulombWallSum {
+  Vec<dim> acc = Vec<dim>::Zero();
+  Vec<dim> normal = Vec<dim>::Zero();
+  double gap = std::numeric_limits<double>::infinity();
+
+  void add(const Vec<dim>& acc_b, const Vec<dim>& n_b, double w, double distance) {
+    acc += acc_b;
+    normal += w * n_b;
+    gap = std::min(gap, distance);
+  }
+  /// Adds the push along the mean normal to acc_i and writes the particle's Coulomb fields.  A
+  /// Coulomb wall pushes along its normal only; its friction comes in apply_wall_friction.
+  /// (Its tangential part, the particle's own shear stress sigma_i against the free-slip
+  /// dummies, would be a second, uncapped friction: a block four rows thick slid with
+  /// 1.2 tan(delta) g with it.)
+  void finish(Vec<dim>& acc_i, double& push, Vec<dim>& n, double& gap_out) const {
+    push = 0.0;
+    n = Vec<dim>::Zero();
+    gap_out = gap;
+    const double nn = normal.norm();
+    if (!(nn > 0))
+      return;
+    n = normal / nn;
+    const double a_n = acc.dot(n);
+    acc_i += a_n * n;
+    push = std::max(0.0, a_n);
+  }
+};
 
 } // namespace
 
@@ -242,7 +275,8 @@ void SoilModel<dim>::compute_artificial_stress(SoilPhase<dim>& s) const {
 namespace {
 
 /// A wall dummy's term of the soil's continuity sum, m_b (v_i - v_b) . grad W.  At a no-slip wall
-/// only motion towards or away from the wall changes the soil's density (sliding along the
+/// (and at a Coulomb floor, whose dummies act along its normal only) only motion towards or away
+/// from the wall changes the soil's density (sliding along the
 /// dummy lattice would pump density noise into the particles next to it).  The dummies of a
 /// slip or friction wall slide with the soil beside them (its extrapolated tangential velocity,
 /// the wall's normal one), as the water's do (walls.cc): with the normal motion alone their
@@ -253,7 +287,8 @@ template <int dim>
 double wall_density_rate(const WallPhase<dim>& wl, std::size_t b, const Vec<dim>& vi,
                          const Vec<dim>& gw, double mb) {
   const Vec<dim>& nb = wl.normal[b];
-  if (wl.slip[b] == static_cast<char>(WallSlip::no_slip))
+  const auto slip = static_cast<WallSlip>(wl.slip[b]);
+  if (slip == WallSlip::no_slip || slip == WallSlip::coulomb) // coulomb: acts along n only
     return mb * (vi - wl.v_wall[b]).dot(nb) * nb.dot(gw);
   const Vec<dim> v_cont = wl.soil_v[b] + (wl.v_wall[b] - wl.soil_v[b]).dot(nb) * nb;
   return mb * (vi - v_cont).dot(gw);
@@ -305,6 +340,9 @@ RateStatistics SoilModel<dim>::compute_rates(SoilPhase<dim>& s, const CellGrid<d
   else
     std::fill(s.tensile.begin(), s.tensile.end(), 0);
 
+  s.wall_push.resize(s.size(), 0.0);
+  s.wall_push_normal.resize(s.size(), Vec<dim>::Zero());
+  s.wall_gap.resize(s.size(), 0.0);
   const Visibility<dim> vis = visibility<dim>(s, s);
   const bool near = corrected_near_ && s.near.size() == s.size();
   RateStatistics stats;
@@ -357,6 +395,7 @@ RateStatistics SoilModel<dim>::compute_rates(SoilPhase<dim>& s, const CellGrid<d
             acc += s.m[j] * term;
           });
 
+      CoulombWallSum<dim> coulomb;
       if (walls != nullptr) {
         const WallPhase<dim>& wl = *walls;
         for_each_neighbour(grid, *wall_cells, xi, support2,
@@ -378,9 +417,15 @@ RateStatistics SoilModel<dim>::compute_rates(SoilPhase<dim>& s, const CellGrid<d
                                pi_ib = (-alpha * ci * mu + beta * mu * mu) / (0.5 * (rhoi + rhob));
                              }
                              const Mat<dim> sb = in_plane<dim>(wl.soil_stress[b]) / (rhob * rhob);
-                             acc += mb * ((si + sb) * gi - pi_ib * gw);
+                             const Vec<dim> acc_b = mb * ((si + sb) * gi - pi_ib * gw);
+                             if (wl.slip[b] == static_cast<char>(WallSlip::coulomb))
+                               coulomb.add(acc_b, wl.normal[b], kernel.w(std::sqrt(r2)),
+                                           xij.dot(wl.normal[b]) - 0.5 * dx_);
+                             else
+                               acc += acc_b;
                            });
       }
+      coulomb.finish(acc, s.wall_push[i], s.wall_push_normal[i], s.wall_gap[i]);
 
       acc += gravity_;
       if (!s.a_ext.empty())
@@ -401,6 +446,43 @@ RateStatistics SoilModel<dim>::compute_rates(SoilPhase<dim>& s, const CellGrid<d
     stats.merge(local);
   }
   return stats;
+}
+
+template <int dim>
+void SoilModel<dim>::apply_wall_friction(SoilPhase<dim>& s, double dt_prev, double dt) const {
+  const double kick = 0.5 * (dt_prev + dt);
+  if (!(kick > 0) || s.wall_push.size() != s.size())
+    return;
+  const double tan_delta = std::tan(params_.wall_friction_angle * pi / 180.0);
+  const double d0 = kWallContactDistance * dx_;
+  const long n = static_cast<long>(s.size());
+#pragma omp parallel for schedule(static)
+  for (long ii = 0; ii < n; ++ii) {
+    const auto i = static_cast<std::size_t>(ii);
+    const Vec<dim>& nrm = s.wall_push_normal[i];
+    if (nrm.squaredNorm() == 0)
+      continue; // no Coulomb wall in the support
+    // The Coulomb walls are fixed: the slip is the particle's tangential velocity.
+    Vec<dim> v_trial = s.v_half[i] + kick * s.a[i];
+    double push = s.wall_push[i];
+    // No penetration (eq 20): the predicted gap kept at d0 or more.
+    const double d_pred = s.wall_gap[i] + dt * v_trial.dot(nrm);
+    if (d_pred < d0) {
+      const double a_n = (1.0 - kWallResidualPenetration) * (d0 - d_pred) / (dt * kick);
+      s.a[i] += a_n * nrm;
+      v_trial += kick * a_n * nrm;
+      push += a_n;
+    }
+    if (!(push > 0))
+      continue;
+    const Vec<dim> v_t = v_trial - v_trial.dot(nrm) * nrm;
+    Vec<dim> a_t = -v_t / kick; // stick: the friction that stops the slip in this kick (eq 21)
+    const double cap = tan_delta * push;
+    const double at = a_t.norm();
+    if (at > cap) // slip: Coulomb (eq 22)
+      a_t *= cap / at;
+    s.a[i] += a_t;
+  }
 }
 
 template <int dim>

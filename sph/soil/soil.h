@@ -27,6 +27,29 @@
 /// tau_c min(1, |v_t| / Soil/wall_slip_velocity) against the slip: the sliding friction of the
 /// wall's normal stress (weight term included), which a sheet of soil one or two particles
 /// thick cannot carry in its own stress (issue 14: the collapse's run-out sheet).
+///
+/// Coulomb walls (`coulomb`, issue 14 item 4): the dummies are free-slip (shear removed, the
+/// tangential velocity mirrored), their force on a soil particle i is kept only along the
+/// wall's normal, and i gets a Coulomb contact friction instead, the structure of the seed
+/// paper's eqs 21-22 with the wall's normal force in place of the penalty force:
+///   a_w,i = n_i . sum_b m_b ((sigma_i/rho_i^2 + sigma_b/rho_b^2) L_i grad_i W_ib
+///                             - Pi_ib grad_i W_ib)    (the wall's push on i, a_w,i n_i kept)
+///   a_n,i = max(0, a_w,i)
+///   a_t' = -v_t / dt_k,   v_t the tangential part of v_{n+1/2} + dt_k a_i  (stick)
+///   a_t  = a_t' capped at tan(delta) a_n,i                           (slip)
+/// with n_i the kernel-weighted normal of the Coulomb dummies in i's support and dt_k the
+/// leapfrog's kick (apply_wall_friction, after every other acceleration, before the kick).
+/// Free-slip dummies repel a particle only through the stress and the normal artificial
+/// viscosity, and particles of the first sliding wedge, which hit the floor at speed with their
+/// stress near zero, went through it at dx = 2.5 mm; so a Coulomb wall is also a contact
+/// (eq 20): where the predicted gap to its surface (half a spacing above the first dummy row)
+/// falls below d0 = dx/4 the normal acceleration (1 - 0.05) (d0 - d_pred) / (dt dt_k) is
+/// added and counts in a_n,i.  A particle resting on the floor sits near dx/2 and never feels
+/// it.  The
+/// wall's normal force on the particles is the weight and overburden they carry (summed over
+/// the particles it is the basal normal force), whatever their own stress: a sheet one particle
+/// thick whose stress is at the cone's apex gets m g from the dummies' weight term and slides
+/// with the deceleration tan(delta) g, at any dx.
 
 #include <functional>
 #include <string>
@@ -43,6 +66,11 @@ namespace caisson::sph {
 
 template <int dim>
 struct WallPhase;
+
+/// Coulomb walls: the contact distance d0 of their no-penetration backstop, in units of dx.
+constexpr double kWallContactDistance = 0.25;
+/// Coulomb walls: the share of the predicted penetration left after the backstop (varsigma).
+constexpr double kWallResidualPenetration = 0.05;
 
 /// How the initial horizontal stress follows from the vertical one.
 enum class EarthPressure { jaky, elastic, value };
@@ -97,6 +125,10 @@ struct SoilPhase : ParticleArrays<dim> {
   std::vector<double> porosity;      ///< 1 - rho / rho~_s [-]
   std::vector<Vec<dim>> grad_p;      ///< pore pressure gradient [Pa/m]
   std::vector<Vec<dim>> a_drag;      ///< drag acceleration of the last step [m/s^2]
+  // ---- Coulomb walls (WallSlip::coulomb; zero away from them) ----
+  std::vector<double> wall_push;          ///< a_n, the Coulomb walls' normal push [m/s^2]
+  std::vector<Vec<dim>> wall_push_normal; ///< n_i, their kernel-weighted unit normal
+  std::vector<double> wall_gap;           ///< distance to the Coulomb walls' surface [m]
   // ---- a scene's external load (empty unless a scene sets it) ----
   std::vector<Vec<dim>> a_ext; ///< external acceleration (a surcharge) [m/s^2]
 
@@ -119,6 +151,9 @@ struct SoilPhase : ParticleArrays<dim> {
     f("porosity", porosity, kOutput);
     f("pore_pressure_gradient", grad_p, kScratch);
     f("drag_acceleration", a_drag, kState);
+    f("wall_push", wall_push, kScratch);
+    f("wall_push_normal", wall_push_normal, kScratch);
+    f("wall_gap", wall_gap, kScratch);
     f("external_acceleration", a_ext, kState);
   }
   /// Sizes the per-particle arrays that ParticleArrays::push_back does not (the mixture fields
@@ -141,6 +176,9 @@ struct SoilPhase : ParticleArrays<dim> {
     art_stress.resize(n, Mat<dim>::Zero());
     tensile.resize(n, 0);
     c.resize(n, 0.0);
+    wall_push.resize(n, 0.0);
+    wall_push_normal.resize(n, Vec<dim>::Zero());
+    wall_gap.resize(n, 0.0);
   }
   /// Sets stress and stress_half of particle k (a prescribed initial state).
   void set_stress(std::size_t k, const Tensor3& s) {
@@ -183,6 +221,11 @@ public:
                                const CellList<dim>& soil_cells, const WallPhase<dim>* walls,
                                const CellList<dim>* wall_cells,
                                const WendlandC2<dim>& kernel) const;
+
+  /// The Coulomb walls' friction (file comment) added to s.a from s.wall_push of the last
+  /// compute_rates, for the kick (dt_prev + dt)/2: call after every other acceleration (the
+  /// structure's contact included), before the kick.  Does nothing without Coulomb walls.
+  void apply_wall_friction(SoilPhase<dim>& s, double dt_prev, double dt) const;
 
   /// The leapfrog stress update over the kick (dt_prev + dt)/2 with the velocity gradient of
   /// the last rate evaluation, and the predicted stress at the next integer level.
