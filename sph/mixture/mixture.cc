@@ -68,6 +68,11 @@ void MixtureParameters::declare(ParameterVisitor& v) {
   v.real("pore_water_diffusion", pore_water_diffusion, "-", Range::closed(0.0, 1.0),
          "Fraction of the delta-SPH density diffusion kept between pore-water particles (it "
          "drains the pore pressure without drag; 0 = off in the soil)");
+  v.flag("porosity_truncation", porosity_truncation,
+         "The water's porosity sums skip the particle pairs a structure hides (true, as the other "
+         "pair sums) or take every neighbour (false: no jump of the porosity, and so of the pore "
+         "pressure, when a structure corner passes between a soil particle and its water partner; "
+         "needed for stiff pore water, docs/caisson.md)");
 }
 
 void MixtureParameters::check() const {
@@ -103,14 +108,17 @@ void MixtureModel<dim>::update_porosity(WaterPhase<dim>& water, const SoilPhase<
   for (long ia = 0; ia < n; ++ia) {
     const auto a = static_cast<std::size_t>(ia);
     double solid = 0.0, space = 0.0;
-    for_each_visible_neighbour(grid, soil_cells, water.x[a], a, kernel.support2(),
-                               visibility<dim>(water, soil),
+    // Without the truncation (porosity_truncation = false) the visibility has no occluder.
+    Visibility<dim> soil_vis = visibility<dim>(water, soil),
+                    water_vis = visibility<dim>(water, water);
+    if (!params_.porosity_truncation)
+      soil_vis.occluder = water_vis.occluder = nullptr;
+    for_each_visible_neighbour(grid, soil_cells, water.x[a], a, kernel.support2(), soil_vis,
                                [&](int ji, const Vec<dim>&, double r2) {
                                  const auto i = static_cast<std::size_t>(ji);
                                  solid += soil.m[i] * inv_rho_s * kernel.w(std::sqrt(r2));
                                });
-    for_each_visible_neighbour(grid, water_cells, water.x[a], a, kernel.support2(),
-                               visibility<dim>(water, water),
+    for_each_visible_neighbour(grid, water_cells, water.x[a], a, kernel.support2(), water_vis,
                                [&](int jb, const Vec<dim>&, double r2) {
                                  const auto b = static_cast<std::size_t>(jb);
                                  space += water.m[b] / water.rho[b] * kernel.w(std::sqrt(r2));

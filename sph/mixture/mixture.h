@@ -120,6 +120,16 @@ struct MixtureParameters {
   double min_water_completeness = 0.5; ///< lower bound of Omega in n = 1 - S / Omega
   double drag_factor = 0.5;            ///< explicit drag: dt <= factor * relaxation time
   double pore_water_diffusion = 0.0;   ///< fraction of delta-SPH kept in the pore water
+  /// Whether the water's porosity sums (S and Omega of n = 1 - S / Omega) skip the pairs the
+  /// structure hides (true: the support-domain truncation, as every other pair sum) or take
+  /// every neighbour (false).  The truncation is a sharp cut: where a structure corner sweeps
+  /// between a soil particle and its (nearly, not exactly) co-located water partner, one of the
+  /// two drops out of its sum a step before the other and n jumps (+13% at the blade tip, a water
+  /// particle under the bevel), and with it the intrinsic density rho / n and the pore pressure
+  /// by K_f dn / n.  Without the truncation n is as smooth as the kernel; it then averages the
+  /// porosity across the wall (3.6 m, inside 2h of both faces), which is the same soil before the
+  /// excavation and a few per cent off beside the excavated well (docs/caisson.md).
+  bool porosity_truncation = true;
 
   void declare(ParameterVisitor& v);
   void check() const;
