@@ -35,6 +35,11 @@ void WaterParameters::declare(ParameterVisitor& v) {
   v.flag("gradient_correction", gradient_correction,
          "Kernel gradient correction of the pressure term (Bonet & Lok 1999); removes the "
          "2.6% lattice normalisation error of the Wendland kernel at h/dx = 1.3");
+  v.real("bulk_viscosity", bulk_viscosity, "-", Range::closed(0.0, 2.0),
+         "Linear artificial bulk viscosity alpha_b: the viscous pressure -alpha_b rho c h div v "
+         "in the pressure term (not in the pore pressure); damps compression (sound) waves, moves "
+         "no mass, so does not drain a quasi-static excess pore pressure (stiff pore water, "
+         "docs/caisson.md); 0 = off");
   v.flag("hydrostatic_split", hydrostatic_split,
          "Split the pressure term: the hydrostatic part (below the reference level) as an exact "
          "body force, only the excess p - p_h through the SPH pair sum; removes the background "
@@ -177,6 +182,8 @@ RateStatistics WaterModel<dim>::compute_rates(WaterPhase<dim>& w, const CellGrid
   const bool kgc = params_.gradient_correction;
   const bool antuono = diffusion && params_.density_diffusion == DensityDiffusion::antuono;
   const bool near = prepare_corrections(w, grid, water_cells, walls, wall_cells, kernel);
+  if (params_.bulk_viscosity > 0)
+    add_bulk_viscosity(w, grid, water_cells, walls, wall_cells, kernel);
   const Mat<dim>* L = w.L.data();
   const Vec<dim>* grad_rho = w.grad_rho.data();
 
@@ -333,6 +340,49 @@ void WaterModel<dim>::compute_gradient_correction(WaterPhase<dim>& w, const Cell
   if (walls != nullptr)
     add_correction_moments(w.L, w.x, grid, *wall_cells, walls->volume.data(), kernel);
   invert_correction(w.L);
+}
+
+template <int dim>
+void WaterModel<dim>::add_bulk_viscosity(WaterPhase<dim>& w, const CellGrid<dim>& grid,
+                                         const CellList<dim>& water_cells,
+                                         const WallPhase<dim>* walls,
+                                         const CellList<dim>* wall_cells,
+                                         const WendlandC2<dim>& kernel) const {
+  // (div v)_a = -(1/rho_a) [sum_b m_b v_ab . grad W + walls], the plain continuity sum (with the
+  // apparent mass and density, as the continuity equation): in a mixture the water's own
+  // divergence, which in an undrained sound wave is the skeleton's as well.
+  const long n = static_cast<long>(w.size());
+  const double h = kernel.h();
+  const double alpha_b = params_.bulk_viscosity;
+  const bool porous = !w.n.empty();
+  const Visibility<dim> vis = visibility<dim>(w, w);
+  std::vector<double> q(w.size(), 0.0);
+#pragma omp parallel for schedule(static)
+  for (long ia = 0; ia < n; ++ia) {
+    const auto a = static_cast<std::size_t>(ia);
+    const Vec<dim> xa = w.x[a], va = w.v[a];
+    const double na = porous ? w.n[a] : 1.0;
+    double sum = 0.0;
+    for_each_visible_neighbour(grid, water_cells, xa, a, kernel.support2(), vis,
+                               [&](int jb, const Vec<dim>& xab, double r2) {
+                                 const auto b = static_cast<std::size_t>(jb);
+                                 if (b != a)
+                                   sum += w.m[b] * (va - w.v[b]).dot(xab) * kernel.f(std::sqrt(r2));
+                               });
+    if (walls != nullptr)
+      for_each_neighbour(
+          grid, *wall_cells, xa, kernel.support2(), [&](int jw, const Vec<dim>& xab, double r2) {
+            const auto b = static_cast<std::size_t>(jw);
+            sum += na * walls->m[b] * (va - walls->v_cont[b]).dot(xab) * kernel.f(std::sqrt(r2));
+          });
+    const double div = -sum / w.rho[a];
+    const double rho_i = w.rho[a] / na;
+    q[a] = -alpha_b * rho_i * w.c[a] * h * div;
+  }
+  for (std::size_t a = 0; a < w.size(); ++a) {
+    const double rho_i = w.rho[a] / (porous ? w.n[a] : 1.0);
+    w.p_rho2[a] += q[a] / (rho_i * rho_i);
+  }
 }
 
 template <int dim>

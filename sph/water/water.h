@@ -79,6 +79,18 @@ struct WaterParameters {
   /// surface is near the reference level (a tank or soil at rest, the caisson), not a collapsing
   /// column: off by default.
   bool hydrostatic_split = false;
+  /// Linear artificial bulk viscosity alpha_b (Landshoff / von Neumann-Richtmyer's linear term):
+  /// a viscous pressure q_a = -alpha_b rho~_a c_a h (div v)_a added to the pressure of the pair
+  /// sum (not to the pore pressure p or the EPWP), (div v)_a = -(1/rho_a) sum_b m_b v_ab .
+  /// grad_a W_ab (the continuity sum, walls included), computed in a pass of its own before the
+  /// pair loop.  It damps the compression waves of the water: the decay rate of a sound wave of
+  /// wavenumber k is alpha_b h c k^2 / 2 (at the lattice scale k = pi/dx, h = 1.41 dx: 2.2
+  /// alpha_b c / h), and moves no mass.  So, unlike a density diffusion (delta-SPH), it cannot
+  /// drain a quasi-static excess pore pressure: under undrained loading the pore water's
+  /// divergence is only (n/K_f) dp/dt, and q / p ~ alpha_b n h / (c T) for a load of duration T
+  /// (5e-5 for the caisson's blade with c_f = 1480 m/s, alpha_b = 0.1, T = 1 s).  0 = off
+  /// (default).  A departure from the seed paper (docs/architecture.md).
+  double bulk_viscosity = 0.0;
 
   void declare(ParameterVisitor& v);
   /// Re-checks the ranges (for structs filled in code); throws InputError.
@@ -259,6 +271,11 @@ private:
                                    const CellList<dim>& water_cells, const WallPhase<dim>* walls,
                                    const CellList<dim>* wall_cells,
                                    const WendlandC2<dim>& kernel) const;
+  /// Water/bulk_viscosity: adds q_a / rho~_a^2 to p_rho2 (the pair sum's pressure), q_a =
+  /// -alpha_b rho~_a c_a h (div v)_a from the continuity sum of the current state.
+  void add_bulk_viscosity(WaterPhase<dim>& w, const CellGrid<dim>& grid,
+                          const CellList<dim>& water_cells, const WallPhase<dim>* walls,
+                          const CellList<dim>* wall_cells, const WendlandC2<dim>& kernel) const;
   void compute_density_gradient(WaterPhase<dim>& w, const CellGrid<dim>& grid,
                                 const CellList<dim>& water_cells, const WallPhase<dim>* walls,
                                 const CellList<dim>* wall_cells,
