@@ -219,6 +219,26 @@ add_test(NAME caisson_at_rest:epwp
                  ${CAISSON_TEST_OUT}/caisson_at_rest 8 2000)
 set_tests_properties(caisson_at_rest:epwp PROPERTIES FIXTURES_REQUIRED caisson_at_rest
                      LABELS validation)
+# Stiff pore water (issue 13, item 4): caisson_water.prm (c_f = 1480 m/s) on the reduced domain
+# to 2 m, past the first blade contacts (0.7 s) and the blade tip's passing of the first particle
+# row (1.3 s).  Bounds: the largest |EPWP| of any water particle at any row below 2 MPa (measured
+# 0.70 MPa, a water particle against the bevel at 2 m) and the 99th percentile of |EPWP| beyond
+# x = 48 m (26 m from the outer face) below 100 kPa (measured 41 kPa).  With the porosity sums
+# truncated by the structure and no pore-water diffusion (Mixture/porosity_truncation = true,
+# Mixture/pore_water_diffusion = 0, the numerics before the fix) the same run reads 272 MPa at
+# 1.4 s (the porosity jump where the tip passes between a soil particle and its water partner)
+# and a far-field p99 of 9.1 MPa.
+set(CAISSON_WATER_SMALL ${CAISSON_SMALL})
+list(REMOVE_ITEM CAISSON_WATER_SMALL Output/timeseries_interval=0.2)
+caisson_scene_test(caisson_water_small caisson_water.prm
+  SET ${CAISSON_WATER_SMALL} Output/timeseries_interval=0.05 Caisson/final_depth=2
+      "Caisson/report_depths=2" Output/checkpoint_interval=0 Output/plots=false
+  CHECK --columns epwp_abs_max,epwp_blade TIMEOUT 600)
+add_test(NAME caisson_water_small:epwp
+         COMMAND ${CAISSON_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/check_stiff_water.py
+                 ${CAISSON_TEST_OUT}/caisson_water_small d2m 2e6 48 1e5)
+set_tests_properties(caisson_water_small:epwp PROPERTIES FIXTURES_REQUIRED caisson_water_small
+                     LABELS validation)
 # Sinking with excavation to 6.5 m (excavation from 4.8 m): the run completes, soil is removed, the water replenishment
 # conserves momentum (eq 27) to round-off, the blade resistance is positive, EPWP under the
 # blade is positive (compression under the advancing blade).

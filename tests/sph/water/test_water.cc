@@ -215,3 +215,35 @@ TEST_CASE("The free water level is the water's area per unit width of the band",
   CHECK(previous == Approx(7.0).epsilon(1e-12));   // beyond the taper: not counted
   CHECK_THROWS(free_water_level(w, 8.0, 2.0, 0.0, 0.0));
 }
+
+TEST_CASE("The bulk viscosity conserves momentum and only dissipates", "[sph][water][viscosity]") {
+  // Water/bulk_viscosity adds q_a = -alpha_b rho c h (div v)_a to the pair sum's pressure.  Its
+  // share of the accelerations, a_q = a(alpha_b) - a(0), conserves momentum (pair sum) and its
+  // power sum_a m_a v_a . a_q = -sum_a V_a alpha_b rho_a c_a h (div v)_a^2 is negative (the
+  // divergence is the continuity sum, so the identity is exact up to round-off).
+  WaterParameters wp;
+  wp.artificial_viscosity = 0.0;
+  wp.dynamic_viscosity = 0.0;
+  wp.density_diffusion = DensityDiffusion::none;
+  auto plain = random_water(wp, 11);
+  wp.bulk_viscosity = 0.5;
+  auto damped = random_water(wp, 11);
+  const auto& w0 = *plain->water;
+  const auto& w1 = *damped->water;
+  REQUIRE(w0.size() == w1.size());
+  Vec<2> momentum = Vec<2>::Zero();
+  double scale = 0.0, power = 0.0, expected = 0.0;
+  const double h = 1.3 * 0.01; // KernelParameters' default smoothing ratio, dx = 0.01
+  for (std::size_t a = 0; a < w0.size(); ++a) {
+    const Vec<2> aq = w1.a[a] - w0.a[a];
+    momentum += w1.m[a] * aq;
+    scale += w1.m[a] * aq.norm();
+    power += w1.m[a] * w1.v[a].dot(aq);
+    const double div = -w1.drho[a] / w1.rho[a]; // no density diffusion: the continuity sum
+    expected -= w1.m[a] / w1.rho[a] * 0.5 * w1.rho[a] * w1.c[a] * h * div * div;
+  }
+  REQUIRE(scale > 0);
+  CHECK(momentum.norm() < 1e-12 * scale);
+  CHECK(power < 0);
+  CHECK(power == Approx(expected).epsilon(1e-9));
+}
