@@ -89,6 +89,26 @@ void solve_random_drag(ParticleSystem<2>& s) {
   s.mixture->solve_drag(*s.soil, *s.water, 1e-3);
 }
 
+/// A unit block of soil (n = 0.4, dx) with the given mixture parameters and no water yet: the
+/// caller adds its water and calls initialise().
+std::unique_ptr<ParticleSystem<2>> soil_block(double dx, const MixtureParameters& mp,
+                                              std::int64_t& id) {
+  KernelParameters kp;
+  TimeSteppingParameters tp;
+  auto s = std::make_unique<ParticleSystem<2>>(dx, kp, tp, Vec<2>(0, 0));
+  SoilParameters sp;
+  sp.porosity = 0.4;
+  WaterParameters wp;
+  s->soil_model = std::make_unique<SoilModel<2>>(sp, s->gravity(), dx);
+  s->water_model = std::make_unique<WaterModel<2>>(wp, s->gravity(), 1.0);
+  s->mixture = std::make_unique<MixtureModel<2>>(mp, sp.grain_density, wp.reference_density, 9.81);
+  s->soil = std::make_unique<SoilPhase<2>>();
+  s->water = std::make_unique<WaterPhase<2>>();
+  for (const auto& p : lattice_in_box<2>(Vec<2>(0, 0), Vec<2>(1, 1), dx))
+    s->soil->push_back(p, sp.dry_density() * dx * dx, sp.dry_density(), id++);
+  return s;
+}
+
 } // namespace
 
 TEST_CASE("Water porosity is the soil's inside, 1 in free water, and not biased at edges",
@@ -302,23 +322,11 @@ TEST_CASE("Water porosity does not ripple as the water lattice moves through the
     double worst_half = 0.0;
     for (const double offset : {0.0, 0.25, 0.5}) {
       const double dx = 0.05;
-      KernelParameters kp;
-      TimeSteppingParameters tp;
-      ParticleSystem<2> s(dx, kp, tp, Vec<2>(0, 0));
-      SoilParameters sp;
-      sp.porosity = 0.4;
-      WaterParameters wp;
       MixtureParameters mp;
       mp.porosity_interpolation = interpolation;
-      s.soil_model = std::make_unique<SoilModel<2>>(sp, s.gravity(), dx);
-      s.water_model = std::make_unique<WaterModel<2>>(wp, s.gravity(), 1.0);
-      s.mixture =
-          std::make_unique<MixtureModel<2>>(mp, sp.grain_density, wp.reference_density, 9.81);
-      s.soil = std::make_unique<SoilPhase<2>>();
-      s.water = std::make_unique<WaterPhase<2>>();
       std::int64_t id = 0;
-      for (const auto& p : lattice_in_box<2>(Vec<2>(0, 0), Vec<2>(1, 1), dx))
-        s.soil->push_back(p, sp.dry_density() * dx * dx, sp.dry_density(), id++);
+      auto system = soil_block(dx, mp, id);
+      auto& s = *system;
       for (const auto& p : lattice_in_box<2>(Vec<2>(0, 0), Vec<2>(1, 1), dx))
         s.water->push_back(p + Vec<2>(0, offset * dx), 400 * dx * dx, 400, id++);
       s.initialise();
@@ -350,23 +358,13 @@ TEST_CASE("Sparse water next to soil: the porosity bound Omega >= min_water_comp
   double n_with = 0, n_without = 0;
   for (const double bound : {0.5, 0.0}) {
     const double dx = 0.05;
-    KernelParameters kp;
-    TimeSteppingParameters tp;
-    ParticleSystem<2> s(dx, kp, tp, Vec<2>(0, 0));
-    SoilParameters sp;
-    sp.porosity = 0.4;
-    WaterParameters wp;
     MixtureParameters mp;
     mp.min_water_completeness = bound;
     mp.porosity_interpolation = PorosityInterpolation::kernel_ratio; // the bound's formula
-    s.soil_model = std::make_unique<SoilModel<2>>(sp, s.gravity(), dx);
-    s.water_model = std::make_unique<WaterModel<2>>(wp, s.gravity(), 1.0);
-    s.mixture = std::make_unique<MixtureModel<2>>(mp, sp.grain_density, wp.reference_density, 9.81);
-    s.soil = std::make_unique<SoilPhase<2>>();
-    s.water = std::make_unique<WaterPhase<2>>();
     std::int64_t id = 0;
-    for (const auto& p : lattice_in_box<2>(Vec<2>(0, 0), Vec<2>(1, 1), dx))
-      s.soil->push_back(p, sp.dry_density() * dx * dx, sp.dry_density(), id++);
+    auto system = soil_block(dx, mp, id);
+    auto& s = *system;
+    const SoilParameters sp; // the block's soil (default grain density)
     const Vec<2> xw(1.0 + 0.6 * dx, 0.5);
     s.water->push_back(xw, 1000 * dx * dx, 1000, id++);
     s.initialise();
