@@ -228,8 +228,8 @@ set_tests_properties(caisson_at_rest:epwp PROPERTIES FIXTURES_REQUIRED caisson_a
 # to 2 m, past the first blade contacts (0.7 s) and the blade tip's passing of the first particle
 # row (1.3 s).  Bounds: the largest |EPWP| of any water particle at any row below 2 MPa (measured
 # 0.70 MPa, a water particle against the bevel at 2 m) and the 99th percentile of |EPWP| beyond
-# x = 48 m (26 m from the outer face) below 100 kPa (measured 41 kPa; with the Shepard porosity
-# of issue 13's consolidation fix, merged after: 0.84 MPa and 58 kPa).  With the porosity sums
+# x = 48 m (26 m from the outer face) below 100 kPa (measured 41 kPa; with the default Shepard
+# porosity instead of the scene's kernel_ratio: 0.84 MPa and 58 kPa).  With the porosity sums
 # truncated by the structure and no pore-water diffusion (Mixture/porosity_truncation = true,
 # Mixture/pore_water_diffusion = 0, the numerics before the fix) the same run reads 272 MPa at
 # 1.4 s (the porosity jump where the tip passes between a soil particle and its water partner)
