@@ -115,15 +115,15 @@ void MixtureModel<dim>::update_porosity(WaterPhase<dim>& water, const SoilPhase<
   const double inv_rho_s = 1.0 / grain_density_;
   const double n_min = params_.min_porosity;
   const long n = static_cast<long>(water.size());
+  // Without the truncation (porosity_truncation = false) the visibility has no occluder.
+  Visibility<dim> soil_vis = visibility<dim>(water, soil),
+                  water_vis = visibility<dim>(water, water);
+  if (!params_.porosity_truncation)
+    soil_vis.occluder = water_vis.occluder = nullptr;
 #pragma omp parallel for schedule(static)
   for (long ia = 0; ia < n; ++ia) {
     const auto a = static_cast<std::size_t>(ia);
     double solid = 0.0, space = 0.0, soil_space = 0.0;
-    // Without the truncation (porosity_truncation = false) the visibility has no occluder.
-    Visibility<dim> soil_vis = visibility<dim>(water, soil),
-                    water_vis = visibility<dim>(water, water);
-    if (!params_.porosity_truncation)
-      soil_vis.occluder = water_vis.occluder = nullptr;
     for_each_visible_neighbour(grid, soil_cells, water.x[a], a, kernel.support2(), soil_vis,
                                [&](int ji, const Vec<dim>&, double r2) {
                                  const auto i = static_cast<std::size_t>(ji);

@@ -398,32 +398,32 @@ RateStatistics SoilModel<dim>::compute_rates(SoilPhase<dim>& s, const CellGrid<d
       CoulombWallSum<dim> coulomb;
       if (walls != nullptr) {
         const WallPhase<dim>& wl = *walls;
-        for_each_neighbour(grid, *wall_cells, xi, support2,
-                           [&](int jw, const Vec<dim>& xij, double r2) {
-                             const auto b = static_cast<std::size_t>(jw);
-                             const double f = kernel.f(std::sqrt(r2));
-                             const Vec<dim> gw = f * xij;
-                             const Vec<dim> gi = li * gw;
-                             const double rhob = wl.soil_rho[b];
-                             const double mb = rhob * wl.volume[b];
-                             const Vec<dim> vib = vi - wl.soil_v[b];
-                             grad_v -= wl.volume[b] * (vib * gi.transpose());
-                             support += wl.volume[b] * kernel.w(std::sqrt(r2));
-                             drho += wall_density_rate(wl, b, vi, gw, mb);
-                             const double vx = vib.dot(xij);
-                             double pi_ib = 0.0;
-                             if (vx < 0.0) {
-                               const double mu = h * vx / (r2 + eta2);
-                               pi_ib = (-alpha * ci * mu + beta * mu * mu) / (0.5 * (rhoi + rhob));
-                             }
-                             const Mat<dim> sb = in_plane<dim>(wl.soil_stress[b]) / (rhob * rhob);
-                             const Vec<dim> acc_b = mb * ((si + sb) * gi - pi_ib * gw);
-                             if (wl.slip[b] == static_cast<char>(WallSlip::coulomb))
-                               coulomb.add(acc_b, wl.normal[b], kernel.w(std::sqrt(r2)),
-                                           xij.dot(wl.normal[b]) - 0.5 * dx_);
-                             else
-                               acc += acc_b;
-                           });
+        for_each_neighbour(
+            grid, *wall_cells, xi, support2, [&](int jw, const Vec<dim>& xij, double r2) {
+              const auto b = static_cast<std::size_t>(jw);
+              const double r = std::sqrt(r2);
+              const double f = kernel.f(r), w = kernel.w(r);
+              const Vec<dim> gw = f * xij;
+              const Vec<dim> gi = li * gw;
+              const double rhob = wl.soil_rho[b];
+              const double mb = rhob * wl.volume[b];
+              const Vec<dim> vib = vi - wl.soil_v[b];
+              grad_v -= wl.volume[b] * (vib * gi.transpose());
+              support += wl.volume[b] * w;
+              drho += wall_density_rate(wl, b, vi, gw, mb);
+              const double vx = vib.dot(xij);
+              double pi_ib = 0.0;
+              if (vx < 0.0) {
+                const double mu = h * vx / (r2 + eta2);
+                pi_ib = (-alpha * ci * mu + beta * mu * mu) / (0.5 * (rhoi + rhob));
+              }
+              const Mat<dim> sb = in_plane<dim>(wl.soil_stress[b]) / (rhob * rhob);
+              const Vec<dim> acc_b = mb * ((si + sb) * gi - pi_ib * gw);
+              if (wl.slip[b] == static_cast<char>(WallSlip::coulomb))
+                coulomb.add(acc_b, wl.normal[b], w, xij.dot(wl.normal[b]) - 0.5 * dx_);
+              else
+                acc += acc_b;
+            });
       }
       coulomb.finish(acc, s.wall_push[i], s.wall_push_normal[i], s.wall_gap[i]);
 

@@ -356,7 +356,8 @@ void WaterModel<dim>::add_bulk_viscosity(WaterPhase<dim>& w, const CellGrid<dim>
   const double alpha_b = params_.bulk_viscosity;
   const bool porous = !w.n.empty();
   const Visibility<dim> vis = visibility<dim>(w, w);
-  std::vector<double> q(w.size(), 0.0);
+  // The pass reads positions, velocities, masses and densities only, so each particle's
+  // p_rho2 can take its q at once.
 #pragma omp parallel for schedule(static)
   for (long ia = 0; ia < n; ++ia) {
     const auto a = static_cast<std::size_t>(ia);
@@ -377,11 +378,8 @@ void WaterModel<dim>::add_bulk_viscosity(WaterPhase<dim>& w, const CellGrid<dim>
           });
     const double div = -sum / w.rho[a];
     const double rho_i = w.rho[a] / na;
-    q[a] = -alpha_b * rho_i * w.c[a] * h * div;
-  }
-  for (std::size_t a = 0; a < w.size(); ++a) {
-    const double rho_i = w.rho[a] / (porous ? w.n[a] : 1.0);
-    w.p_rho2[a] += q[a] / (rho_i * rho_i);
+    const double q = -alpha_b * rho_i * w.c[a] * h * div;
+    w.p_rho2[a] += q / (rho_i * rho_i);
   }
 }
 
