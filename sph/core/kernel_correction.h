@@ -30,8 +30,11 @@ void add_correction_moments(std::vector<Mat<dim>>& m, const std::vector<Vec<dim>
                             const double* volume, const WendlandC2<dim>& kernel,
                             const Visibility<dim>& visibility = {});
 
+/// The default det M_a below which invert_correction keeps the plain gradient.
+constexpr double kCorrectionMinDeterminant = 0.25;
+
 /// Replaces every M_a by its inverse where det M_a > min_det, by the identity elsewhere.
 template <int dim>
-void invert_correction(std::vector<Mat<dim>>& m, double min_det = 0.25);
+void invert_correction(std::vector<Mat<dim>>& m, double min_det = kCorrectionMinDeterminant);
 
 } // namespace caisson::sph

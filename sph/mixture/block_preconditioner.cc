@@ -362,6 +362,31 @@ void BlockPreconditioner<dim>::invert_blocks(const Prepare& prepare, const Assem
       invert_or_diagonal(a, s, scratch);
     }
   }
+  store_single();
+}
+
+template <int dim>
+void BlockPreconditioner<dim>::store_single() {
+  const std::size_t nb = n_blocks();
+  padded_start_.resize(nb + 1);
+  padded_start_[0] = 0;
+  for (std::size_t g = 0; g < nb; ++g) {
+    const auto s = static_cast<std::size_t>(block_start_[g + 1] - block_start_[g]);
+    padded_start_[g + 1] = padded_start_[g] + s * padded(s);
+  }
+  inverse_f_.assign(padded_start_[nb], 0.0f);
+  const long nbl = static_cast<long>(nb);
+#pragma omp parallel for schedule(static)
+  for (long gg = 0; gg < nbl; ++gg) {
+    const auto g = static_cast<std::size_t>(gg);
+    const auto s = static_cast<std::size_t>(block_start_[g + 1] - block_start_[g]);
+    const std::size_t ld = padded(s);
+    const double* a = inverse_.data() + inverse_start_[g];
+    float* f = inverse_f_.data() + padded_start_[g];
+    for (std::size_t q = 0; q < s; ++q)
+      for (std::size_t i = 0; i < s; ++i)
+        f[q * ld + i] = static_cast<float>(a[q * s + i]);
+  }
 }
 
 template <int dim>
@@ -382,6 +407,7 @@ void BlockPreconditioner<dim>::build_diagonal(const std::vector<double>& mass, d
   }
   overlapping_ = false;
   largest_ = n > 0 ? 1 : 0;
+  store_single();
 }
 
 template class BlockPreconditioner<2>;

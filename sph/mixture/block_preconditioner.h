@@ -72,7 +72,7 @@ public:
 
   /// Each thread's scratch.
   struct Workspace {
-    Vector y;
+    std::vector<double> y, z; ///< a block's vector and product, component by component
   };
   /// The number of partial sums update_and_apply gives.
   std::size_t n_chunks() const {
@@ -105,6 +105,8 @@ private:
   /// `a`'s lower triangle and the block is inverted.
   template <class Prepare, class Assemble>
   void invert_blocks(const Prepare& prepare, const Assemble& assemble);
+  /// inverse_f_ = inverse_ rounded to float (the products' copy).
+  void store_single();
   /// Assembles and inverts every block of M + kick B^T D B.
   void factorise(const DragOperator<dim>& drag, const std::vector<double>& mass, double kick);
   template <class Update>
@@ -112,19 +114,82 @@ private:
                                     std::vector<double>& part_rz, std::vector<double>& part_rr,
                                     Workspace& workspace) const;
 
-  /// sum_q row[q] y[q] over q < s (one row of a block's dense inverse times the block's
-  /// vector), in two partial sums: one accumulator would make every term wait for the previous
-  /// addition.
-  static Vec<dim> dense_row_product(const double* row, const Vector& y, std::size_t s) {
-    Vec<dim> v = Vec<dim>::Zero(), v1 = v;
-    std::size_t q = 0;
-    for (; q + 1 < s; q += 2) {
-      v += row[q] * y[q];
-      v1 += row[q + 1] * y[q + 1];
+  /// The column stride of the float copy of a block of s unknowns: s rounded up to a multiple
+  /// of 8 (one 512-bit vector of doubles), the padding zero.
+  static std::size_t padded(std::size_t s) { return (s + 7) / 8 * 8; }
+  /// z = A y for one block's symmetric s x s inverse A, stored in float with column stride
+  /// padded(s) (the preconditioner needs no more precision, and the products read half the
+  /// memory; the products are exact in double arithmetic, so the preconditioner stays a fixed
+  /// symmetric matrix).  y holds the block's vector component by component (y[c s + q]), z gets
+  /// the product the same way with stride padded(s).  A's column q (= row q) is added times
+  /// y_q: axpys along the contiguous column, into accumulators that stay in registers for the
+  /// usual block sizes (up to 32 unknowns).
+  static void block_product(const float* a, std::size_t s, const double* y, double* z) {
+    switch (padded(s) / 8) {
+    case 1:
+      return block_product_fixed<1>(a, s, y, z);
+    case 2:
+      return block_product_fixed<2>(a, s, y, z);
+    case 3:
+      return block_product_fixed<3>(a, s, y, z);
+    case 4:
+      return block_product_fixed<4>(a, s, y, z);
+    default:
+      break;
     }
-    if (q < s)
-      v += row[q] * y[q];
-    return v + v1;
+    const std::size_t ld = padded(s);
+    for (std::size_t i = 0; i < dim * ld; ++i)
+      z[i] = 0.0;
+    for (std::size_t q = 0; q < s; ++q) {
+      const float* col = a + q * ld;
+      for (int c = 0; c < dim; ++c) {
+        const double yq = y[static_cast<std::size_t>(c) * s + q];
+        double* zc = z + static_cast<std::size_t>(c) * ld;
+#pragma omp simd
+        for (std::size_t i = 0; i < ld; ++i)
+          zc[i] += static_cast<double>(col[i]) * yq;
+      }
+    }
+  }
+  template <std::size_t NV>
+  static void block_product_fixed(const float* a, std::size_t s, const double* y, double* z) {
+    constexpr std::size_t ld = 8 * NV;
+    double acc[dim][ld] = {};
+    for (std::size_t q = 0; q < s; ++q) {
+      const float* col = a + q * ld;
+      double yq[dim];
+      for (int c = 0; c < dim; ++c)
+        yq[c] = y[static_cast<std::size_t>(c) * s + q];
+      for (int c = 0; c < dim; ++c)
+#pragma omp simd
+        for (std::size_t i = 0; i < ld; ++i)
+          acc[c][i] += static_cast<double>(col[i]) * yq[c];
+    }
+    for (int c = 0; c < dim; ++c)
+      for (std::size_t i = 0; i < ld; ++i)
+        z[static_cast<std::size_t>(c) * ld + i] = acc[c][i];
+  }
+  /// Gathers r over the members of block g (component by component) into the workspace, returns
+  /// the block's size.
+  std::size_t gather_block(std::size_t g, const Vector& r, Workspace& ws) const {
+    const auto begin = static_cast<std::size_t>(block_start_[g]);
+    const auto s = static_cast<std::size_t>(block_start_[g + 1]) - begin;
+    ws.y.resize(dim * largest_);
+    ws.z.resize(dim * padded(largest_));
+    for (std::size_t i = 0; i < s; ++i) {
+      const Vec<dim>& ri = r[static_cast<std::size_t>(block_member_[begin + i])];
+      for (int c = 0; c < dim; ++c)
+        ws.y[static_cast<std::size_t>(c) * s + i] = ri[c];
+    }
+    return s;
+  }
+  /// Component i of the last block product as a vector.
+  static Vec<dim> product_entry(const Workspace& ws, std::size_t s, std::size_t i) {
+    const std::size_t ld = padded(s);
+    Vec<dim> v;
+    for (int c = 0; c < dim; ++c)
+      v[c] = ws.z[static_cast<std::size_t>(c) * ld + i];
+    return v;
   }
 
   std::size_t n_unknowns_ = 0, largest_ = 0;
@@ -133,7 +198,9 @@ private:
   // inverse_[inverse_start_[g]]
   std::vector<int> block_start_{0}, block_member_;
   std::vector<std::size_t> inverse_start_;
-  std::vector<double> inverse_;
+  std::vector<double> inverse_;  ///< the inverses as computed (build time only)
+  std::vector<float> inverse_f_; ///< the inverses the products use (block_product's layout)
+  std::vector<std::size_t> padded_start_; ///< where block g starts in inverse_f_
   // with overlapping blocks: the places of unknown k in block_member_ are
   // place_[place_start_[k] .. place_start_[k + 1]), w_ the blocks' results (scratch)
   bool overlapping_ = false;
@@ -156,7 +223,6 @@ void BlockPreconditioner<dim>::update_and_apply(const Update& update, const Vect
   }
   const std::size_t nb = n_blocks();
   const long nbc = static_cast<long>((nb + blocks_per_chunk - 1) / blocks_per_chunk);
-  auto& y = workspace.y;
 #pragma omp for schedule(static)
   for (long cc = 0; cc < nbc; ++cc) {
     const auto c = static_cast<std::size_t>(cc);
@@ -164,24 +230,21 @@ void BlockPreconditioner<dim>::update_and_apply(const Update& update, const Vect
     const std::size_t end = std::min(nb, (c + 1) * blocks_per_chunk);
     for (std::size_t g = c * blocks_per_chunk; g < end; ++g) {
       const auto begin = static_cast<std::size_t>(block_start_[g]);
-      const auto s = static_cast<std::size_t>(block_start_[g + 1]) - begin;
-      const double* inv = inverse_.data() + inverse_start_[g];
-      y.resize(s);
-      for (std::size_t i = 0; i < s; ++i) {
-        const auto k = static_cast<std::size_t>(block_member_[begin + i]);
-        update(k);
-        y[i] = r[k];
-      }
+      for (int i = block_start_[g]; i < block_start_[g + 1]; ++i)
+        update(static_cast<std::size_t>(block_member_[static_cast<std::size_t>(i)]));
       // z = A_g^-1 r on the block (the stored inverse, symmetric)
+      const std::size_t s = gather_block(g, r, workspace);
+      block_product(inverse_f_.data() + padded_start_[g], s, workspace.y.data(),
+                    workspace.z.data());
       for (std::size_t i = 0; i < s; ++i) {
-        const Vec<dim> v = dense_row_product(inv + i * s, y, s);
         const auto k = static_cast<std::size_t>(block_member_[begin + i]);
+        const Vec<dim> v = product_entry(workspace, s, i);
         z[k] = v;
-        prz += y[i].dot(v);
+        prz += r[k].dot(v);
         if (residual_weight_.empty())
-          prr += y[i].squaredNorm();
+          prr += r[k].squaredNorm();
         else
-          prr += (residual_weight_[k] * residual_weight_[k]) * y[i].squaredNorm();
+          prr += (residual_weight_[k] * residual_weight_[k]) * r[k].squaredNorm();
       }
     }
     part_rz[c] = prz;
@@ -199,7 +262,6 @@ void BlockPreconditioner<dim>::update_and_apply_overlapping(const Update& update
                                                             Workspace& workspace) const {
   const std::size_t n = n_unknowns_;
   const long nbl = static_cast<long>(n_blocks());
-  auto& y = workspace.y;
   chunked_sums(n, unknowns_per_chunk, part_rr, [&](std::size_t k) {
     update(k);
     const double w = residual_weight(k);
@@ -209,13 +271,10 @@ void BlockPreconditioner<dim>::update_and_apply_overlapping(const Update& update
   for (long gg = 0; gg < nbl; ++gg) {
     const auto g = static_cast<std::size_t>(gg);
     const auto begin = static_cast<std::size_t>(block_start_[g]);
-    const auto s = static_cast<std::size_t>(block_start_[g + 1]) - begin;
-    const double* inv = inverse_.data() + inverse_start_[g];
-    y.resize(s);
+    const std::size_t s = gather_block(g, r, workspace);
+    block_product(inverse_f_.data() + padded_start_[g], s, workspace.y.data(), workspace.z.data());
     for (std::size_t i = 0; i < s; ++i)
-      y[i] = r[static_cast<std::size_t>(block_member_[begin + i])];
-    for (std::size_t i = 0; i < s; ++i)
-      w_[begin + i] = dense_row_product(inv + i * s, y, s);
+      w_[begin + i] = product_entry(workspace, s, i);
   }
   chunked_sums(n, unknowns_per_chunk, part_rz, [&](std::size_t k) {
     Vec<dim> v = Vec<dim>::Zero();

@@ -149,6 +149,9 @@ void MixtureModel<dim>::update_porosity(WaterPhase<dim>& water, const SoilPhase<
   // PoreDensity::rate: the soil's velocity at the water particles (the mixture's volume flux)
   const bool rate = params_.pore_density == PoreDensity::rate;
   water.v_s.resize(rate ? water.size() : 0);
+  compute_volumes(soil, water);
+  const double* soil_volume = soil_volume_.data();
+  const double* water_volume = water_volume_.data();
 #pragma omp parallel for schedule(static)
   for (long ia = 0; ia < n; ++ia) {
     const auto a = static_cast<std::size_t>(ia);
@@ -159,9 +162,9 @@ void MixtureModel<dim>::update_porosity(WaterPhase<dim>& water, const SoilPhase<
                                  const auto i = static_cast<std::size_t>(ji);
                                  const double wk = kernel.w(std::sqrt(r2));
                                  solid += soil.m[i] * inv_rho_s * wk;
-                                 soil_space += soil.m[i] / soil.rho[i] * wk;
+                                 soil_space += soil_volume[i] * wk;
                                  if (rate)
-                                   soil_velocity += (soil.m[i] / soil.rho[i] * wk) * soil.v[i];
+                                   soil_velocity += (soil_volume[i] * wk) * soil.v[i];
                                });
     // rate: the soil's Shepard-interpolated velocity (0 without soil, where n = 1 gives it no
     // weight).  (The nearest soil particle's velocity instead was noisier: docs/caisson.md.)
@@ -170,7 +173,7 @@ void MixtureModel<dim>::update_porosity(WaterPhase<dim>& water, const SoilPhase<
     for_each_visible_neighbour(grid, water_cells, water.x[a], a, kernel.support2(), water_vis,
                                [&](int jb, const Vec<dim>&, double r2) {
                                  const auto b = static_cast<std::size_t>(jb);
-                                 space += water.m[b] / water.rho[b] * kernel.w(std::sqrt(r2));
+                                 space += water_volume[b] * kernel.w(std::sqrt(r2));
                                });
     // n = 1 - S / Omega: the solid volume over the volume the water particles fill, so that a
     // wall or a free surface, which truncates both sums alike, leaves n at the soil's value.
@@ -210,6 +213,9 @@ void MixtureModel<dim>::compute_pore_pressure(SoilPhase<dim>& soil, const WaterP
   const double drag_coefficient = water_density_ * gravity_ / params_.hydraulic_conductivity;
   const int n_threads = omp_get_max_threads();
   drag_.begin(ns, water.size(), n_threads);
+  compute_volumes(soil, water);
+  const double* soil_volume = soil_volume_.data();
+  const double* water_volume = water_volume_.data();
 #pragma omp parallel num_threads(n_threads)
   {
     const int thread = omp_get_thread_num();
@@ -232,7 +238,7 @@ void MixtureModel<dim>::compute_pore_pressure(SoilPhase<dim>& soil, const WaterP
                                  [&](int ja, const Vec<dim>&, double r2) {
                                    const auto a = static_cast<std::size_t>(ja);
                                    const double w = kernel.w(std::sqrt(r2));
-                                   const double va = water.m[a] / water.rho[a];
+                                   const double va = water_volume[a];
                                    s0 += va * w;
                                    sp += va * water.p[a] * w;
                                    // rho~ a_p = -grad p~: the water's own estimate of the gradient
@@ -254,14 +260,14 @@ void MixtureModel<dim>::compute_pore_pressure(SoilPhase<dim>& soil, const WaterP
       // soil neighbours (self included): the soil half of the row, with negative weights
       const std::size_t first_soil = row.size();
       double soil_sum = 0.0;
-      for_each_visible_neighbour(
-          grid, soil_cells, xi, i, kernel.support2(), visibility<dim>(soil, soil),
-          [&](int jj, const Vec<dim>&, double r2) {
-            const auto j = static_cast<std::size_t>(jj);
-            const double w = soil.m[j] / soil.rho[j] * kernel.w(std::sqrt(r2));
-            soil_sum += w;
-            row.push_back({jj, w});
-          });
+      for_each_visible_neighbour(grid, soil_cells, xi, i, kernel.support2(),
+                                 visibility<dim>(soil, soil),
+                                 [&](int jj, const Vec<dim>&, double r2) {
+                                   const auto j = static_cast<std::size_t>(jj);
+                                   const double w = soil_volume[j] * kernel.w(std::sqrt(r2));
+                                   soil_sum += w;
+                                   row.push_back({jj, w});
+                                 });
       normalise(row, first_soil, -soil_sum);
       // eq 7: D_i = V_i C_i, C = n^2 rho~_f g / k
       drag_.set_soil_row(thread, i, row, vi * ni * ni * drag_coefficient);
@@ -270,6 +276,25 @@ void MixtureModel<dim>::compute_pore_pressure(SoilPhase<dim>& soil, const WaterP
   drag_.finish();
   report_.relaxation_time = drag_.relaxation_time(soil.m, water.m);
   report_.pairs = drag_.n_entries();
+}
+
+template <int dim>
+void MixtureModel<dim>::compute_volumes(const SoilPhase<dim>& soil,
+                                        const WaterPhase<dim>& water) const {
+  soil_volume_.resize(soil.size());
+  water_volume_.resize(water.size());
+  const long ns = static_cast<long>(soil.size()), nw = static_cast<long>(water.size());
+#pragma omp parallel
+  {
+#pragma omp for schedule(static) nowait
+    for (long i = 0; i < ns; ++i)
+      soil_volume_[static_cast<std::size_t>(i)] =
+          soil.m[static_cast<std::size_t>(i)] / soil.rho[static_cast<std::size_t>(i)];
+#pragma omp for schedule(static)
+    for (long a = 0; a < nw; ++a)
+      water_volume_[static_cast<std::size_t>(a)] =
+          water.m[static_cast<std::size_t>(a)] / water.rho[static_cast<std::size_t>(a)];
+  }
 }
 
 template <int dim>

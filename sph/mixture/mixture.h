@@ -265,6 +265,11 @@ private:
   // the soil particles (ids, in order) of the kept dual preconditioner, and its age in steps
   std::vector<std::int64_t> dual_ids_;
   int dual_steps_since_build_ = 0;
+  // m / rho of every soil and water particle (scratch of the pair loops: one division per
+  // particle instead of one per pair; the same quotient, so the same sums)
+  mutable std::vector<double> soil_volume_, water_volume_;
+  /// Fills soil_volume_ and water_volume_ from the phases' current masses and densities.
+  void compute_volumes(const SoilPhase<dim>& soil, const WaterPhase<dim>& water) const;
 };
 
 } // namespace caisson::sph

@@ -314,9 +314,11 @@ RateStatistics SoilModel<dim>::compute_rates(SoilPhase<dim>& s, const CellGrid<d
   const double damping = params_.damping;
   const double modulus = dp_.constrained_modulus();
 
+  s.stress_rho2.resize(s.size());
   for (std::size_t k = 0; k < s.size(); ++k) {
     s.volume[k] = s.m[k] / s.rho[k];
     s.c[k] = std::sqrt(modulus / s.rho[k]);
+    s.stress_rho2[k] = in_plane<dim>(s.stress[k]) / (s.rho[k] * s.rho[k]);
   }
   const bool kgc = params_.gradient_correction;
   if (kgc) {
@@ -356,7 +358,7 @@ RateStatistics SoilModel<dim>::compute_rates(SoilPhase<dim>& s, const CellGrid<d
       const Vec<dim> vi = s.v[i];
       const double rhoi = s.rho[i];
       const double ci = s.c[i];
-      const Mat<dim> si = in_plane<dim>(s.stress[i]) / (rhoi * rhoi);
+      const Mat<dim> si = s.stress_rho2[i];
       const Mat<dim> li = kgc ? s.L[i] : Mat<dim>::Identity();
       const Mat<dim> ri = s.art_stress[i];
       Vec<dim> acc = Vec<dim>::Zero();
@@ -384,7 +386,7 @@ RateStatistics SoilModel<dim>::compute_rates(SoilPhase<dim>& s, const CellGrid<d
               const double mu = h * vx / (r2 + eta2);
               pi_ij = (-alpha * 0.5 * (ci + s.c[j]) * mu + beta * mu * mu) / (0.5 * (rhoi + rhoj));
             }
-            const Mat<dim> sj = in_plane<dim>(s.stress[j]) / (rhoj * rhoj);
+            const Mat<dim>& sj = s.stress_rho2[j];
             Vec<dim> term =
                 si * gi + (kgc ? Vec<dim>(sj * (s.L[j] * gw)) : Vec<dim>(sj * gw)) - pi_ij * gw;
             // The artificial stress acts only where a principal stress is tensile.

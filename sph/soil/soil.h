@@ -119,6 +119,7 @@ struct SoilPhase : ParticleArrays<dim> {
   std::vector<Mat<dim>> art_stress;   ///< artificial stress R (scratch)
   std::vector<char> tensile;          ///< whether R != 0 (scratch)
   std::vector<double> c;              ///< P-wave speed (scratch) [m/s]
+  std::vector<Mat<dim>> stress_rho2;  ///< in-plane stress / rho^2, the momentum sum's (scratch)
   // ---- mixture only (empty otherwise; sph/mixture/mixture.h) ----
   std::vector<double> pore_pressure; ///< pore water pressure interpolated at the particle [Pa]
   std::vector<double> epwp;          ///< excess pore water pressure [Pa]
@@ -147,6 +148,7 @@ struct SoilPhase : ParticleArrays<dim> {
     f("artificial_stress", art_stress, kScratch);
     f("tensile", tensile, kScratch);
     f("sound_speed", c, kScratch);
+    f("stress_over_density2", stress_rho2, kScratch);
     f("pore_pressure", pore_pressure, kOutput);
     f("excess_pore_pressure", epwp, kOutput);
     f("porosity", porosity, kOutput);
@@ -178,6 +180,7 @@ struct SoilPhase : ParticleArrays<dim> {
     art_stress.resize(n, Mat<dim>::Zero());
     tensile.resize(n, 0);
     c.resize(n, 0.0);
+    stress_rho2.resize(n, Mat<dim>::Zero());
     wall_push.resize(n, 0.0);
     wall_push_normal.resize(n, Vec<dim>::Zero());
     wall_gap.resize(n, 0.0);

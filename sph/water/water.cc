@@ -398,10 +398,10 @@ bool WaterModel<dim>::prepare_corrections(WaterPhase<dim>& w, const CellGrid<dim
   // (set_corrected_continuity_near_structure), which needs L.
   const bool near = corrected_near_ && w.near.size() == w.size() &&
                     std::find(w.near.begin(), w.near.end(), 1) != w.near.end();
-  if (params_.gradient_correction || antuono || near)
-    compute_gradient_correction(w, grid, water_cells, walls, wall_cells, kernel);
-  if (antuono)
+  if (antuono) // L and the density gradient in one pass
     compute_density_gradient(w, grid, water_cells, walls, wall_cells, kernel);
+  else if (params_.gradient_correction || near)
+    compute_gradient_correction(w, grid, water_cells, walls, wall_cells, kernel);
   return near;
 }
 
@@ -470,29 +470,48 @@ void WaterModel<dim>::compute_density_gradient(WaterPhase<dim>& w, const CellGri
                                                const CellList<dim>* wall_cells,
                                                const WendlandC2<dim>& kernel) const {
   // <grad rho>_a = L_a sum_b V_b (rho_b - rho_a) grad_a W_ab over the water and the walls, of the
-  // density the diffusion acts on (rho_diff: the intrinsic density in a mixture).
+  // density the diffusion acts on (rho_diff: the intrinsic density in a mixture), in one pass
+  // with the correction L_a itself (the moments of add_correction_moments and invert_correction,
+  // the same sums in the same order, so the same L as compute_gradient_correction gives).
   const long n = static_cast<long>(w.size());
   w.grad_rho.resize(w.size());
+  w.L.resize(w.size());
+  w.volume.resize(w.size());
+  for (std::size_t b = 0; b < w.size(); ++b)
+    w.volume[b] = w.m[b] / w.rho[b];
   const double* rho_diff = w.rho_diff.data();
+  const Visibility<dim> vis = visibility<dim>(w, w);
 #pragma omp parallel for schedule(static)
   for (long ia = 0; ia < n; ++ia) {
     const auto a = static_cast<std::size_t>(ia);
+    const double rha = rho_diff[a];
     Vec<dim> g = Vec<dim>::Zero();
-    for_each_visible_neighbour(
-        grid, water_cells, w.x[a], a, kernel.support2(), visibility<dim>(w, w),
-        [&](int jb, const Vec<dim>& xab, double r2) {
-          const auto b = static_cast<std::size_t>(jb);
-          g += (w.volume[b] * (rho_diff[b] - rho_diff[a]) * kernel.f(std::sqrt(r2))) * xab;
-        });
+    Mat<dim> moments = Mat<dim>::Zero();
+    // x_ba (x) grad_a W_ab = -F x_ab x_ab^T
+    for_each_visible_neighbour(grid, water_cells, w.x[a], a, kernel.support2(), vis,
+                               [&](int jb, const Vec<dim>& xab, double r2) {
+                                 const auto b = static_cast<std::size_t>(jb);
+                                 const double f = kernel.f(std::sqrt(r2));
+                                 moments -= (w.volume[b] * f) * (xab * xab.transpose());
+                                 g += (w.volume[b] * (rho_diff[b] - rha) * f) * xab;
+                               });
+    Mat<dim> m = Mat<dim>::Zero();
+    m += moments;
     // The wall dummies carry the (intrinsic) density extrapolated from the water, which continues
     // the hydrostatic gradient into the wall (rho_diff is that density for Antuono's term).
-    if (walls != nullptr)
-      for_each_neighbour(
-          grid, *wall_cells, w.x[a], kernel.support2(),
-          [&](int jw, const Vec<dim>& xab, double r2) {
-            const auto b = static_cast<std::size_t>(jw);
-            g += (walls->volume[b] * (walls->rho[b] - rho_diff[a]) * kernel.f(std::sqrt(r2))) * xab;
-          });
+    if (walls != nullptr) {
+      Mat<dim> wall_moments = Mat<dim>::Zero();
+      for_each_neighbour(grid, *wall_cells, w.x[a], kernel.support2(),
+                         [&](int jw, const Vec<dim>& xab, double r2) {
+                           const auto b = static_cast<std::size_t>(jw);
+                           const double f = kernel.f(std::sqrt(r2));
+                           wall_moments -= (walls->volume[b] * f) * (xab * xab.transpose());
+                           g += (walls->volume[b] * (walls->rho[b] - rha) * f) * xab;
+                         });
+      m += wall_moments;
+    }
+    const double det = m.determinant();
+    w.L[a] = det > kCorrectionMinDeterminant ? Mat<dim>(m.inverse()) : Mat<dim>::Identity();
     w.grad_rho[a] = w.L[a] * g;
   }
 }

@@ -303,6 +303,8 @@ private:
   void add_bulk_viscosity(WaterPhase<dim>& w, const CellGrid<dim>& grid,
                           const CellList<dim>& water_cells, const WallPhase<dim>* walls,
                           const CellList<dim>* wall_cells, const WendlandC2<dim>& kernel) const;
+  /// L (as compute_gradient_correction gives it, bit for bit) and the renormalised density
+  /// gradient grad_rho of Antuono's term, in one pass over the neighbours.
   void compute_density_gradient(WaterPhase<dim>& w, const CellGrid<dim>& grid,
                                 const CellList<dim>& water_cells, const WallPhase<dim>* walls,
                                 const CellList<dim>* wall_cells,
