@@ -65,14 +65,16 @@ CgResult conjugate_gradients(const Operator& a, const Preconditioner& m, const s
     return s;
   };
   CgResult result;
-  int& it = result.iterations;
-  double& r_norm = result.residual_norm;
-  double rz = 0.0, alpha = 0.0, beta = 0.0;
-  bool done = false;
   const long nl = static_cast<long>(n);
 #pragma omp parallel
   {
     typename Preconditioner::Workspace workspace;
+    // The scalars of the iteration: every thread computes them itself from the same partial
+    // sums, in the same order, so they are the same in every thread (no `single` and its
+    // barrier: the partial sums are complete after the barrier of the loop that wrote them, and
+    // are not written again before two more barriers).
+    int it = 0;
+    double rz = 0.0, alpha = 0.0, beta = 0.0, r_norm = 0.0;
     // ap = A x, with the chunks' partial sums of x . ap
     const auto apply = [&](const std::vector<V>& x) {
       a.prepare(x);
@@ -92,31 +94,29 @@ CgResult conjugate_gradients(const Operator& a, const Preconditioner& m, const s
 #pragma omp for schedule(static)
     for (long kk = 0; kk < nl; ++kk)
       p[static_cast<std::size_t>(kk)] = z[static_cast<std::size_t>(kk)];
-#pragma omp single
-    {
-      rz = sum(part_rz);
-      r_norm = std::sqrt(sum(part_rr));
-      done = !(r_norm > target) || it >= max_iterations;
-    }
+    rz = sum(part_rz);
+    r_norm = std::sqrt(sum(part_rr));
+    bool done = !(r_norm > target) || it >= max_iterations;
     while (!done) {
       apply(p);
-#pragma omp single
       alpha = rz / sum(part_xap);
       m.update_and_apply(update, r, z, part_rz, part_rr, workspace);
-#pragma omp single
-      {
-        const double rz_new = sum(part_rz);
-        beta = rz_new / rz;
-        rz = rz_new;
-        r_norm = std::sqrt(sum(part_rr));
-        ++it;
-        done = !(r_norm > target) || it >= max_iterations;
-      }
+      const double rz_new = sum(part_rz);
+      beta = rz_new / rz;
+      rz = rz_new;
+      r_norm = std::sqrt(sum(part_rr));
+      ++it;
+      done = !(r_norm > target) || it >= max_iterations;
 #pragma omp for schedule(static)
       for (long kk = 0; kk < nl; ++kk) {
         const auto k = static_cast<std::size_t>(kk);
         p[k] = z[k] + beta * p[k];
       }
+    }
+#pragma omp single
+    {
+      result.iterations = it;
+      result.residual_norm = r_norm;
     }
   }
   return result;

@@ -47,33 +47,52 @@ void DragOperator<dim>::finish() {
   col_.resize(n_entries);
   weight_.resize(n_entries);
   entry_row_.resize(n_entries);
-  std::size_t k = 0;
-  const auto append = [&](const std::vector<DragEntry>& entries) {
-    for (const auto& e : entries) {
-      col_[k] = e.col;
-      weight_[k] = e.weight;
-      ++k;
+  // each thread's buffer at its offset (in parallel: the buffers are disjoint)
+  const long n_buffers = static_cast<long>(row_buffers_.size());
+  std::vector<std::size_t> offset(row_buffers_.size() + 1, 0);
+  for (std::size_t t = 0; t < row_buffers_.size(); ++t)
+    offset[t + 1] = offset[t] + row_buffers_[t].size();
+  const long nr = static_cast<long>(n_rows);
+#pragma omp parallel
+  {
+#pragma omp for schedule(static) nowait
+    for (long tt = 0; tt < n_buffers; ++tt) {
+      const auto t = static_cast<std::size_t>(tt);
+      std::size_t k = offset[t];
+      for (const auto& e : row_buffers_[t]) {
+        col_[k] = e.col;
+        weight_[k] = e.weight;
+        ++k;
+      }
     }
-  };
-  for (const auto& buffer : row_buffers_)
-    append(buffer);
-  for (std::size_t i = 0; i < n_rows; ++i)
-    for (int q = row_start_[i]; q < row_start_[i + 1]; ++q)
-      entry_row_[static_cast<std::size_t>(q)] = static_cast<int>(i);
-  // The transpose (counting sort by column, deterministic) and the diagonal of B^T D B.
+#pragma omp for schedule(static)
+    for (long ii = 0; ii < nr; ++ii)
+      for (int q = row_start_[static_cast<std::size_t>(ii)];
+           q < row_start_[static_cast<std::size_t>(ii) + 1]; ++q)
+        entry_row_[static_cast<std::size_t>(q)] = static_cast<int>(ii);
+  }
+  // The transpose (counting sort by column, deterministic: each column's entries in increasing
+  // row order) and the diagonal of B^T D B, each column's sum in that order.
   const std::size_t n = n_unknowns_;
   counting_sort(col_, n, col_start_, col_entry_);
   transposed_weight_.resize(n_entries);
   transposed_row_.resize(n_entries);
-  for (std::size_t e = 0; e < n_entries; ++e) {
-    const auto q = static_cast<std::size_t>(col_entry_[e]);
-    transposed_weight_[e] = weight_[q];
-    transposed_row_[e] = entry_row_[q];
+  diag_.resize(n);
+  const long nl = static_cast<long>(n);
+#pragma omp parallel for schedule(static)
+  for (long kk = 0; kk < nl; ++kk) {
+    const auto k = static_cast<std::size_t>(kk);
+    double diagonal = 0.0;
+    for (int e = col_start_[k]; e < col_start_[k + 1]; ++e) {
+      const auto q = static_cast<std::size_t>(col_entry_[static_cast<std::size_t>(e)]);
+      const double w = weight_[q];
+      const int row = entry_row_[q];
+      transposed_weight_[static_cast<std::size_t>(e)] = w;
+      transposed_row_[static_cast<std::size_t>(e)] = row;
+      diagonal += d_[static_cast<std::size_t>(row)] * w * w;
+    }
+    diag_[k] = diagonal;
   }
-  diag_.assign(n, 0.0);
-  for (std::size_t q = 0; q < n_entries; ++q)
-    diag_[static_cast<std::size_t>(col_[q])] +=
-        d_[static_cast<std::size_t>(entry_row_[q])] * weight_[q] * weight_[q];
   r_.resize(n_rows);
 }
 
