@@ -432,6 +432,10 @@ CgResult MixtureModel<dim>::solve_drag_dual(SoilPhase<dim>& soil, const std::vec
   dual_scratch_.resize(n);
   std::vector<double> stiffness(ns);
   const bool warm = soil.drag_force.size() == ns;
+  // the start: the previous step's forces extrapolated linearly in steps, 2 f_n - f_n-1 (8%
+  // fewer CG iterations than f_n alone on the default caisson to 9 m), or f_n alone after the
+  // first step
+  const bool extrapolate = warm && soil.drag_force_old.size() == ns;
   impulse_.resize(ns);
 #pragma omp parallel
   {
@@ -452,7 +456,11 @@ CgResult MixtureModel<dim>::solve_drag_dual(SoilPhase<dim>& soil, const std::vec
       inverse_stiffness_[i] = coupled ? 1.0 / ki : 1.0;
       dual_rhs_[i] = coupled ? drag_.row_sum(i, dual_scratch_) : Vec<dim>(Vec<dim>::Zero());
       impulse_[i] =
-          coupled && warm ? Vec<dim>(kick * soil.drag_force[i]) : Vec<dim>(Vec<dim>::Zero());
+          !coupled || !warm
+              ? Vec<dim>(Vec<dim>::Zero())
+              : Vec<dim>(kick * (extrapolate
+                                     ? Vec<dim>(2.0 * soil.drag_force[i] - soil.drag_force_old[i])
+                                     : soil.drag_force[i]));
     }
   }
   // The blocks are kept for drag_preconditioner_reuse steps (CG takes any fixed SPD
@@ -488,6 +496,10 @@ CgResult MixtureModel<dim>::solve_drag_dual(SoilPhase<dim>& soil, const std::vec
         ", Mixture/solver_tolerance = " + format_real(params_.solver_tolerance) + ").");
   result.residual_norm *= bound;
   // u = M^-1 (b - B^T lambda); the rows' forces for the next step's start
+  if (soil.drag_force.size() == ns)
+    soil.drag_force_old = soil.drag_force;
+  else
+    soil.drag_force_old.clear();
   soil.drag_force.resize(ns);
 #pragma omp parallel
   {

@@ -247,9 +247,10 @@ private:
                              const std::vector<Vec<dim>>& b, std::vector<Vec<dim>>& u,
                              double b_norm);
   /// DragSolver::dual: u = M^-1 (b - B^T lambda) with S lambda = B M^-1 b solved by CG from
-  /// the previous step's drag forces (SoilPhase::drag_force, kick times them as the impulses),
-  /// until the bound norm_bound |K r| of the unknowns' residual is within the tolerance; sets
-  /// soil.drag_force.  Throws InstabilityError if it is not reached.
+  /// the previous steps' drag forces extrapolated, 2 SoilPhase::drag_force - drag_force_old
+  /// (kick times them as the impulses; drag_force alone when there is no older one), until the
+  /// bound norm_bound |K r| of the unknowns' residual is within the tolerance; sets
+  /// soil.drag_force and drag_force_old.  Throws InstabilityError if it is not reached.
   CgResult solve_drag_dual(SoilPhase<dim>& soil, const std::vector<double>& mass, double kick,
                            const std::vector<Vec<dim>>& b, std::vector<Vec<dim>>& u, double b_norm);
 

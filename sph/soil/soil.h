@@ -121,12 +121,13 @@ struct SoilPhase : ParticleArrays<dim> {
   std::vector<double> c;              ///< P-wave speed (scratch) [m/s]
   std::vector<Mat<dim>> stress_rho2;  ///< in-plane stress / rho^2, the momentum sum's (scratch)
   // ---- mixture only (empty otherwise; sph/mixture/mixture.h) ----
-  std::vector<double> pore_pressure; ///< pore water pressure interpolated at the particle [Pa]
-  std::vector<double> epwp;          ///< excess pore water pressure [Pa]
-  std::vector<double> porosity;      ///< 1 - rho / rho~_s [-]
-  std::vector<Vec<dim>> grad_p;      ///< pore pressure gradient [Pa/m]
-  std::vector<Vec<dim>> a_drag;      ///< drag acceleration of the last step [m/s^2]
-  std::vector<Vec<dim>> drag_force;  ///< D_i r_i, the drag row's force of the last step [N]
+  std::vector<double> pore_pressure;    ///< pore water pressure interpolated at the particle [Pa]
+  std::vector<double> epwp;             ///< excess pore water pressure [Pa]
+  std::vector<double> porosity;         ///< 1 - rho / rho~_s [-]
+  std::vector<Vec<dim>> grad_p;         ///< pore pressure gradient [Pa/m]
+  std::vector<Vec<dim>> a_drag;         ///< drag acceleration of the last step [m/s^2]
+  std::vector<Vec<dim>> drag_force;     ///< D_i r_i, the drag row's force of the last step [N]
+  std::vector<Vec<dim>> drag_force_old; ///< drag_force of the step before [N]
   // ---- Coulomb walls (WallSlip::coulomb; zero away from them) ----
   std::vector<double> wall_push;          ///< a_n, the Coulomb walls' normal push [m/s^2]
   std::vector<Vec<dim>> wall_push_normal; ///< n_i, their kernel-weighted unit normal
@@ -155,6 +156,7 @@ struct SoilPhase : ParticleArrays<dim> {
     f("pore_pressure_gradient", grad_p, kScratch);
     f("drag_acceleration", a_drag, kState);
     f("drag_force", drag_force, kState);
+    f("drag_force_old", drag_force_old, kState);
     f("wall_push", wall_push, kScratch);
     f("wall_push_normal", wall_push_normal, kScratch);
     f("wall_gap", wall_gap, kScratch);
