@@ -167,7 +167,7 @@ public:
     sys.mixture = std::make_unique<sph::MixtureModel<2>>(mixture, soil_.grain_density,
                                                          water_.reference_density, gravity_);
     const sph::Vec<2> lo(0, 0), hi(soil_width_, soil_depth_);
-    add_saturated_soil(sys, sph::lattice_in_box<2>(lo, hi, dx_), dx_);
+    add_saturated_soil(sys, initial_lattice(lo, hi), dx_);
     wall_top_ = soil_depth_ + kWallFreeboard * soil_depth_;
     add_tank_walls(sys, lo, sph::Vec<2>(soil_width_, wall_top_), dx_, [](const sph::Vec<2>& p) {
       return p[0] < 0 && p[1] >= 0 ? sph::WallSlip::free_slip : sph::WallSlip::no_slip;
@@ -176,7 +176,11 @@ public:
     sys.contact = std::make_unique<sph::ContactModel<2>>(contact_, dx_, sys.kernel().support());
     if (structure_.kind == coupling::StructureParameters::Kind::fem)
       mpi_ = start_mpi(1);
-    structure_object_ = coupling::make_structure(structure_, dx_);
+    // a wished-in-place caisson (Caisson/initial_depth): the tip starts that far down
+    coupling::StructureParameters placed = structure_;
+    placed.motion.tip_position[1] -= initial_depth_;
+    structure_object_ = coupling::make_structure(placed, dx_);
+    hold_end_ = free_motion() ? 0.0 : schedule_hold_end();
     sys.set_structure_surface(structure_object_->surface());
     sys.initialise();
     initial_soil_ = sys.soil->size();
@@ -495,6 +499,15 @@ private:
   FaceForces face_forces(double dt, bool in_window);
   /// Adds the last step to the records and writes the reports of the depths it passed.
   void accumulate(double dt);
+  /// Whether report k is a held one: at or above Caisson/initial_depth (> 0).
+  bool held_report(std::size_t k) const;
+  /// Whether report k is due now: its depth reached, or, held, the schedule's hold over.
+  bool report_due(std::size_t k) const;
+  /// The lattice of the soil block [lo, hi] less the points inside the wished-in-place wall
+  /// (Caisson/initial_depth > 0; all of it at 0).
+  std::vector<sph::Vec<2>> initial_lattice(const sph::Vec<2>& lo, const sph::Vec<2>& hi) const;
+  /// The time at which the velocity schedule first moves the frame (0 if at once) [s].
+  double schedule_hold_end() const;
   /// Mean EPWP of the water particles in the box below the blade (and their largest value).
   double epwp_under_blade(double* max_value) const;
   /// The points of the bevel-normal profile: distance d = spacing, 2 spacing, ... up to
@@ -514,6 +527,7 @@ private:
   void add_paper_comparison(Json& summary) const;
 
   double soil_width_ = 144.0, soil_depth_ = 108.0, dx_ = 2.4, final_depth_ = 36.0;
+  double initial_depth_ = 0.0; ///< Caisson/initial_depth: 0 pushed in, > 0 wished in place
   double excavation_start_ = 7.2, excavation_step_ = 0.6, excavation_level_ = 0.0,
          excavation_clearance_ = 0.0;
   bool excavate_ = true;
@@ -538,6 +552,7 @@ private:
 
   // derived in build()
   double end_time_ = NAN, wall_top_ = 0;
+  double hold_end_ = 0; ///< prescribed: the end of the schedule's leading hold [s]
   std::size_t initial_soil_ = 0;
   // restart state (save_state())
   std::size_t next_report_ = 0;
@@ -578,6 +593,15 @@ void CaissonScene::declare_caisson(ParameterVisitor& v) {
   v.real("dx", dx_, "m", Range::positive(), "Particle spacing (both phases)");
   v.real("final_depth", final_depth_, "m", Range::positive(),
          "Blade depth below the soil surface at which the run ends");
+  v.real("initial_depth", initial_depth_, "m", Range::non_negative(),
+         "Blade depth at the start: 0 (default) starts the blade at Structure/Motion/tip_position "
+         "and pushes the wall into the soil; > 0 starts a wished-in-place caisson, its tip that "
+         "far below the soil surface (tip_position must be at the surface) and no particles "
+         "generated inside the wall, the soil around it in the geostatic K0 state.  Hold it with "
+         "a leading zero velocity in Structure/Motion/velocity_schedule (e.g. '0:0, 10:-1'); a "
+         "report depth at or above initial_depth is then written when the hold ends, averaged "
+         "over its last averaging_window seconds.  At or below excavation_start the first step "
+         "excavates the well down to the tip");
   v.real("excavation_start", excavation_start_, "m", Range::non_negative(),
          "Blade depth after which the excavation inside the well starts");
   v.real("excavation_step", excavation_step_, "m", Range::positive(),
@@ -673,7 +697,16 @@ void CaissonScene::check_block() const {
     throw_out_of_range("Caisson/final_depth", final_depth_,
                        Range::open_closed(0, g.height - 2 * dx_), "m",
                        "the caisson top must stay above the soil surface");
+  if (initial_depth_ >= final_depth_)
+    throw_out_of_range("Caisson/initial_depth", initial_depth_, Range::closed_open(0, final_depth_),
+                       "m", "the wished-in-place blade starts above Caisson/final_depth");
   const auto& tip = structure_.motion.tip_position;
+  if (initial_depth_ > 0 && tip.size() == 2 && std::abs(tip[1] - soil_depth_) > 1e-9 * soil_depth_)
+    throw InputError(
+        "Parameter 'Structure/Motion/tip_position' (y) = " + format_real(tip[1]) +
+        " m must be the soil surface, Caisson/soil_depth = " + format_real(soil_depth_) +
+        " m, with Caisson/initial_depth = " + format_real(initial_depth_) +
+        " m (the wished-in-place tip starts initial_depth below the surface).");
   if (tip.size() != 2 || std::abs(tip[0] - g.x_outer) > 1e-9 * g.x_outer)
     throw InputError("Parameter 'Structure/Motion/tip_position' must be (x_outer, y) = (" +
                      format_real(g.x_outer) +
@@ -762,7 +795,8 @@ double CaissonScene::sinking_end_time() const {
   const auto schedule = coupling::VelocitySchedule::parse(
       "Structure/Motion/velocity_schedule", structure_.motion.velocity_schedule,
       structure_.motion.interpolation == coupling::FrameMotionParameters::Interpolation::linear);
-  const double travel = structure_.motion.tip_position[1] - (soil_depth_ - final_depth_);
+  const double travel =
+      structure_.motion.tip_position[1] - initial_depth_ - (soil_depth_ - final_depth_);
   double hi = 1.0;
   while (-schedule.displacement(hi) < travel) {
     hi *= 2;
@@ -778,6 +812,57 @@ double CaissonScene::sinking_end_time() const {
     (-schedule.displacement(mid) < travel ? lo : hi) = mid;
   }
   return hi;
+}
+
+std::vector<sph::Vec<2>> CaissonScene::initial_lattice(const sph::Vec<2>& lo,
+                                                       const sph::Vec<2>& hi) const {
+  auto points = sph::lattice_in_box<2>(lo, hi, dx_);
+  if (!(initial_depth_ > 0))
+    return points;
+  // The wall section with its tip at (x_outer, surface - initial_depth), as the closed outline
+  // tip flat -> bevel -> inner face -> top -> outer face.  A point inside it, or closer to it
+  // than the contact distance d0 (which the contact would expel in one step, a blast that
+  // shakes the whole block), is not generated: the lattice's dx/2 from a face on a lattice
+  // line is kept.
+  const auto& g = structure_.geometry;
+  const double xo = g.x_outer, xi = g.x_inner(), yt = soil_depth_ - initial_depth_;
+  const double yb = yt + g.bevel_height(), ytop = yt + g.height;
+  const std::vector<sph::Vec<2>> outline = {
+      {xo, yt}, {xo - g.tip_width, yt}, {xi, yb}, {xi, ytop}, {xo, ytop}, {xo, yt}};
+  const double d0 = contact_.distance * dx_ * (1.0 - 1e-9);
+  const auto inside = [&](const sph::Vec<2>& p) {
+    const double s = p[1] - yt;
+    const double width = s >= g.bevel_height()
+                             ? g.thickness
+                             : g.tip_width + (g.thickness - g.tip_width) * s / g.bevel_height();
+    return s >= 0 && p[0] <= xo && p[0] >= xo - width;
+  };
+  const auto near = [&](const sph::Vec<2>& p) {
+    for (std::size_t k = 0; k + 1 < outline.size(); ++k) {
+      const sph::Vec<2> a = outline[k], e = outline[k + 1] - a;
+      const double len2 = e.dot(e);
+      const double u = len2 > 0 ? std::clamp((p - a).dot(e) / len2, 0.0, 1.0) : 0.0;
+      if ((p - (a + u * e)).norm() < d0)
+        return true;
+    }
+    return false;
+  };
+  points.erase(std::remove_if(points.begin(), points.end(),
+                              [&](const sph::Vec<2>& p) { return inside(p) || near(p); }),
+               points.end());
+  return points;
+}
+
+double CaissonScene::schedule_hold_end() const {
+  const auto schedule = coupling::VelocitySchedule::parse(
+      "Structure/Motion/velocity_schedule", structure_.motion.velocity_schedule,
+      structure_.motion.interpolation == coupling::FrameMotionParameters::Interpolation::linear);
+  const auto& t = schedule.times();
+  const auto& v = schedule.velocities();
+  for (std::size_t k = 0; k < v.size(); ++k)
+    if (v[k] != 0.0) // linear: the ramp to v_k starts at t_{k-1}
+      return k == 0 ? 0.0 : schedule.linear() ? t[k - 1] : t[k];
+  return end_time_;
 }
 
 // ---- self-weight sinking: the excavation schedule, the events ---------------------------------
@@ -995,9 +1080,23 @@ FaceForces CaissonScene::face_forces(double dt, bool in_window) {
   return sum;
 }
 
+bool CaissonScene::held_report(std::size_t k) const {
+  return initial_depth_ > 0 && report_depths_[k] <= initial_depth_ + kDepthTolerance;
+}
+
+bool CaissonScene::report_due(std::size_t k) const {
+  if (held_report(k))
+    return system_->time() >= hold_end_ - kDepthTolerance;
+  return depth() >= report_depths_[k] - kDepthTolerance;
+}
+
 void CaissonScene::accumulate(double dt) {
+  // a report at the initial depth of a wished-in-place caisson averages the held state over
+  // the last averaging_window seconds of the hold (there is no advance to average over)
   const bool in_window =
-      next_report_ < report_depths_.size() && depth() >= report_depths_[next_report_] - window_;
+      next_report_ < report_depths_.size() &&
+      (held_report(next_report_) ? system_->time() >= hold_end_ - window_
+                                 : depth() >= report_depths_[next_report_] - window_);
   if (in_window && bins_.empty()) {
     bins_.assign(static_cast<std::size_t>(std::ceil(soil_depth_ / dx_)) + 1, 0.0);
     stress_bins_.assign(bins_.size(), 0.0);
@@ -1016,8 +1115,7 @@ void CaissonScene::accumulate(double dt) {
     window_sum_.add_profile(epwp_along_bevel_normal(), dt);
     sample_outer_face(dt);
   }
-  while (next_report_ < report_depths_.size() &&
-         depth() >= report_depths_[next_report_] - kDepthTolerance)
+  while (next_report_ < report_depths_.size() && report_due(next_report_))
     write_report(report_depths_[next_report_++]);
 }
 
