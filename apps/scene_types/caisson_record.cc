@@ -182,6 +182,18 @@ void add_report_summary(Json& r, const Report& rep, const std::vector<Resistance
   r["peak_sidewall_depth"] = rep.peak_depth;
   r["peak_sidewall_stress"] = rep.peak_stress;
   r["peak_sidewall_stress_depth"] = rep.peak_stress_depth;
+  // the stress measure's bin mean and its thrust against the at-rest one on the same bins
+  // (sum of stress_pressure over sum of K0 sigma'_v, the bins it sampled): 1 for a wall at rest
+  double stress_sum = 0, k0_sum = 0;
+  std::size_t stress_bins = 0;
+  for (std::size_t b = 0; b < rep.stress_pressure.size() && b < rep.k0_reference.size(); ++b)
+    if (std::isfinite(rep.stress_pressure[b])) {
+      stress_sum += rep.stress_pressure[b];
+      k0_sum += rep.k0_reference[b];
+      ++stress_bins;
+    }
+  r["sidewall_stress_mean"] = stress_bins ? stress_sum / static_cast<double>(stress_bins) : NAN;
+  r["sidewall_stress_k0_ratio"] = k0_sum > 0 ? stress_sum / k0_sum : NAN;
   r["total_resistance"] = rep.total;
   r["outer_friction"] = rep.outer;
   r["inner_friction"] = rep.inner;

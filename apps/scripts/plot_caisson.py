@@ -3,6 +3,7 @@ paper's Figure 4), the EPWP field at each report depth (Figure 5), and the sinki
 against depth."""
 import glob
 import json
+import math
 import os
 import re
 
@@ -25,6 +26,24 @@ def remove_stale(name):
         os.remove(path)
 
 
+def active_over_k0(prm):
+    """K_a / K0 of the run's soil (K_a = tan^2(45 - phi/2), K0 as Soil/earth_pressure gives it:
+    jaky 1 - sin phi, value Soil/k0), from parameters.prm; None if it cannot be read."""
+    try:
+        text = open(prm).read()
+    except OSError:
+        return None
+    def value(key):
+        m = re.search(r"^\s*set\s+%s\s*=\s*(\S+)" % key, text, re.M)
+        return m.group(1) if m else None
+    try:
+        phi = math.radians(float(value("friction_angle")))
+        k0 = 1.0 - math.sin(phi) if value("earth_pressure") == "jaky" else float(value("k0"))
+    except (TypeError, ValueError):
+        return None
+    return math.tan(math.pi / 4 - phi / 2) ** 2 / k0 if k0 > 0 else None
+
+
 # Sidewall effective pressure on the outer face: one SPH profile per report depth that has
 # one (a report above the first bin centre, dx/2, has none), and one K0 line (the reference
 # depends on the depth only, so the reports' K0 lines coincide: the deepest covers them all).
@@ -43,6 +62,12 @@ if profiles:
     # from the surface, where sigma'_v = 0, so that a one-bin profile still shows the line
     ax.plot([0.0] + [p / 1e3 for p in deepest["k0_reference"]], [0.0] + deepest["depth"], ":",
             color="k", label="K0 sigma'_v (at rest)")
+    # Rankine's K_a sigma'_v (smooth wall) beside it, from the run's Soil parameters
+    k_ratio = active_over_k0(os.path.join(d, "parameters.prm"))
+    if k_ratio:
+        ax.plot([0.0] + [k_ratio * p / 1e3 for p in deepest["k0_reference"]],
+                [0.0] + deepest["depth"], "--", color="k", lw=0.8,
+                label="K_a sigma'_v (Rankine, active)")
     ax.invert_yaxis()
     ax.set_xlabel("sidewall effective earth pressure [kPa]")
     ax.set_ylabel("depth below the soil surface [m]")
