@@ -273,6 +273,27 @@ add_test(NAME caisson_small:band
                  ${CAISSON_TEST_OUT}/caisson_small)
 set_tests_properties(caisson_small:band PROPERTIES FIXTURES_REQUIRED caisson_small
                      LABELS validation)
+# The sidewall earth pressure's cause (issue 14, item 3; docs/caisson.md, "Sidewall earth
+# pressure: the installation"), on the reduced domain without excavation, the stress measure's
+# thrust over the K0 thrust on its bins (reports.dXm.sidewall_stress_k0_ratio).  A wished-in-place
+# caisson (Caisson/initial_depth = 7 m, held 6 s) reads the at-rest state: measured 1.25 (bins
+# 1.08 / 1.18 / 1.32 of K0 sigma'_v from the surface to the tip; the deepest bin next to the
+# blade).  The same wall pushed in from the surface to 7 m reads 4.24: the displaced wall volume
+# pushes the soil sideways (docs/caisson.md).  Bounds: 0.8-1.6 at rest (the measure is within 5%
+# of K0 on the earth-pressure scene's wall; the blade's bin is 30% above it), above 2.5 pushed in
+# (the full-size run reads 4.5).  6 s CPU each on 1 thread.
+set(CAISSON_SIDEWALL_SMALL ${CAISSON_SMALL} Caisson/excavation=false Output/checkpoint_interval=0
+    Output/plots=false)
+caisson_scene_test(caisson_sidewall_in_place caisson.prm
+  SET ${CAISSON_SIDEWALL_SMALL} Caisson/initial_depth=7 "Structure/Motion/velocity_schedule=0:0,6:-1"
+      Caisson/final_depth=7.5 "Caisson/report_depths=7"
+  CHECK --expect "reports.d7m.sidewall_stress_k0_ratio > 0.8"
+        --expect "reports.d7m.sidewall_stress_k0_ratio < 1.6"
+  TIMEOUT 300)
+caisson_scene_test(caisson_sidewall_pushed caisson.prm
+  SET ${CAISSON_SIDEWALL_SMALL} Caisson/final_depth=7 "Caisson/report_depths=7"
+  CHECK --expect "reports.d7m.sidewall_stress_k0_ratio > 2.5"
+  TIMEOUT 300)
 # Self-weight sinking (issue 18), caisson_self_weight.prm on the reduced domain (72 m x 48 m,
 # dx = 2.4 m, 24 m wall: 79.92 m^2 of section), no ballast.
 set(CAISSON_SELF_WEIGHT_SMALL ${CAISSON_SMALL} Caisson/ballast=0 Caisson/report_depths=1
