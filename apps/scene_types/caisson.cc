@@ -525,8 +525,8 @@ private:
   double excavation_interval_ = 10.0, excavation_rate_ = 0.1, time_scale_ = 1.0, ballast_ = 0.0;
   std::vector<double> excavation_pause_; // empty: none; else from, to [s, times S]
   WellWater well_water_ = WellWater::kept;
-  double event_window_ = 1.0, rest_velocity_ = 0.01, stagnation_duration_ = 2.0,
-         sudden_sinking_velocity_ = 0.5;
+  double event_window_ = 1.0, rest_velocity_ = 0.01, rest_peak_velocity_ = 0.05,
+         stagnation_duration_ = 2.0, sudden_sinking_velocity_ = 0.5;
   sph::SoilParameters soil_;
   sph::WaterParameters water_;
   sph::MixtureParameters mixture_;
@@ -552,6 +552,8 @@ private:
   /// the largest |G - F_w - R| / G of the event windows at rest, and how many there were
   double balance_at_rest_ = NAN, rest_windows_ = 0;
   double rest_largest_speed_ = 0; ///< the largest |v| of any step in a window at rest [m/s]
+  /// the same over the still windows (mean speed below rest_velocity, whatever the chatter)
+  double balance_still_ = NAN, still_windows_ = 0, still_largest_speed_ = 0;
   double rest_run_start_ = NAN, rest_run_depth_ = NAN; ///< the current run of windows at rest
   bool in_stagnation_ = false, in_sudden_ = false;
   std::vector<SinkingEvent> stagnations_, sudden_sinkings_;
@@ -619,9 +621,14 @@ void CaissonScene::declare_caisson(ParameterVisitor& v) {
          "Structure/Motion/mode = free: the model time over which the sinking speed and the "
          "force balance are averaged for the events and errors.force_balance_at_rest");
   v.real("rest_velocity", rest_velocity_, "m/s", Range::positive(),
-         "Structure/Motion/mode = free: the caisson is at rest in an event window when its mean "
-         "sinking speed there (blade advance / window) is below this in magnitude (force "
-         "balance check; stagnation)");
+         "Structure/Motion/mode = free: the caisson is still in an event window when its mean "
+         "sinking speed there (blade advance / window) is below this in magnitude (it does not "
+         "advance: stagnation); at rest when also its speed stays below rest_peak_velocity");
+  v.real("rest_peak_velocity", rest_peak_velocity_, "m/s", Range::positive(),
+         "Structure/Motion/mode = free: a still event window is at rest (the windows of "
+         "errors.force_balance_at_rest) when the caisson's speed stays below this at every step "
+         "of it (a caisson that chatters faster is not at rest: its window's inertia M dv / (G "
+         "T) can reach 2 rest_peak_velocity / (g T))");
   v.real("stagnation_duration", stagnation_duration_, "s", Range::positive(),
          "Structure/Motion/mode = free: windows at rest for at least this long are a "
          "stagnation event");
@@ -843,15 +850,24 @@ void CaissonScene::track_events(const FaceForces& forces, const double f_w, cons
   if (t - event_.t0 < event_window_ - 1e-12)
     return;
   const double mean_speed = (depth() - event_.depth0) / (t - event_.t0); // sinking: positive
-  // at rest: the window's mean speed (the caisson chatters on the soil at a period of a fraction
-  // of a second with a few cm/s: the window mean removes it)
-  const bool at_rest = std::abs(mean_speed) < rest_velocity_;
-  if (at_rest) {
-    const double imbalance = std::abs(force_imbalance(event_.forces));
+  // still: the window's mean speed is small (the caisson does not advance; stagnation).  At rest
+  // (the force balance check): also its speed at every step (the caisson rides the soil's
+  // vertical ringing, docs/caisson.md: a window mean of zero is no rest, and its inertia
+  // M dv / (G T) is what the balance would measure)
+  const bool still = std::abs(mean_speed) < rest_velocity_;
+  const double imbalance = std::abs(force_imbalance(event_.forces));
+  if (still) {
+    balance_still_ = std::isnan(balance_still_) ? imbalance : std::max(balance_still_, imbalance);
+    ++still_windows_;
+    still_largest_speed_ = std::max(still_largest_speed_, event_.max_speed);
+  }
+  if (still && event_.max_speed < rest_peak_velocity_) {
     balance_at_rest_ =
         std::isnan(balance_at_rest_) ? imbalance : std::max(balance_at_rest_, imbalance);
     ++rest_windows_;
     rest_largest_speed_ = std::max(rest_largest_speed_, event_.max_speed);
+  }
+  if (still) {
     if (std::isnan(rest_run_start_)) {
       rest_run_start_ = event_.t0;
       rest_run_depth_ = event_.depth0;
@@ -905,8 +921,13 @@ void CaissonScene::add_sinking_summary(Json& summary) const {
     return;
   w["final_velocity"] = -structure_object_->motion().velocity[1];
   w["rest_windows"] = rest_windows_;
-  // the chatter: the largest instantaneous speed in a window at rest
+  // the largest instantaneous speed in a window at rest (below rest_peak_velocity)
   w["rest_largest_speed"] = rest_largest_speed_;
+  // the still windows (mean speed below rest_velocity): how many, their chatter (the largest
+  // instantaneous speed) and their largest |G - F_w - R| / G (the inertia of the chatter)
+  w["still_windows"] = still_windows_;
+  w["still_largest_speed"] = still_largest_speed_;
+  w["force_balance_still"] = balance_still_;
   // the largest |G - F_w - R| / G over the event windows at rest (none: NaN, i.e. null)
   summary["errors"]["force_balance_at_rest"] = balance_at_rest_;
   const auto events = [](const std::vector<SinkingEvent>& list, bool sudden) {
@@ -1232,6 +1253,7 @@ void CaissonScene::save_state(StateArchive& a) const {
   a.put("scene.rest", std::vector<double>{balance_at_rest_, rest_windows_, rest_run_start_,
                                           rest_run_depth_, in_stagnation_ ? 1.0 : 0.0,
                                           in_sudden_ ? 1.0 : 0.0, rest_largest_speed_});
+  a.put("scene.still", std::vector<double>{balance_still_, still_windows_, still_largest_speed_});
   for (const auto* list : {&stagnations_, &sudden_sinkings_}) {
     std::vector<double> flat;
     for (const auto& e : *list)
@@ -1299,6 +1321,13 @@ void CaissonScene::load_state(const StateArchive& a) {
   rest_run_depth_ = rest[3];
   in_stagnation_ = rest[4] > 0.5;
   in_sudden_ = rest[5] > 0.5;
+  // checkpoints written before the still windows were counted have none
+  if (a.has("scene.still")) {
+    const auto still = array_of("scene.still", 3);
+    balance_still_ = still[0];
+    still_windows_ = still[1];
+    still_largest_speed_ = still[2];
+  }
   for (auto* list : {&stagnations_, &sudden_sinkings_}) {
     const auto& flat =
         a.array(list == &stagnations_ ? "scene.stagnations" : "scene.sudden_sinkings");
