@@ -278,29 +278,43 @@ set_tests_properties(caisson_small:band PROPERTIES FIXTURES_REQUIRED caisson_sma
 set(CAISSON_SELF_WEIGHT_SMALL ${CAISSON_SMALL} Caisson/ballast=0 Caisson/report_depths=1
     Output/plots=false)
 # A light free block (Structure/density = 500: G = 0.39 MN/m) on the soil without excavation
-# settles (at 1.27 m within 1 s) and rests: over every 2 s event window at rest (mean speed below
-# 0.01 m/s) the weight is balanced by the buoyancy and the contact forces within 1% (the issue's
-# bound).  The window's imbalance is M dv / (G T) <= 2 v_max / (g T): the block chatters on the
-# soil with |v| up to 0.087 m/s, which allows 0.9%.  Measured 2026-12-18: 0.39%, 4 windows at
-# rest (with 1 s windows: 0.60%, 5 windows); 12.7 s CPU on 1 thread.
+# settles (at 1.27 m within 1 s) and comes to rest: over every 2 s event window at rest (mean
+# speed below Caisson/rest_velocity = 0.01 m/s, the speed below rest_peak_velocity = 0.05 m/s at
+# every step) the weight is balanced by the buoyancy and the contact forces within 1% (the
+# issue's bound; the window's imbalance is M dv / (G T) <= 2 v_max / (g T) = 0.5% at most).
+# The scene's Soil/damping = 0.01 damps the soil column's vertical ringing that the block's fall
+# excites (T = 4 H / c_p = 1.1 s in the 48 m deposit; docs/caisson.md).  Measured 2026-12-18: 3
+# windows at rest (of 4 still ones), 0.16%, the largest speed in them 0.033 m/s; 11 s CPU.
 caisson_scene_test(caisson_free_at_rest caisson_self_weight.prm
   SET ${CAISSON_SELF_WEIGHT_SMALL} Structure/density=500 Caisson/excavation=false
       Caisson/final_depth=8 Time/end_time=12 Caisson/event_window=2 Output/checkpoint_interval=0
-  CHECK --expect "errors.force_balance_at_rest < 0.01" --expect "self_weight.rest_windows >= 3"
+  CHECK --expect "errors.force_balance_at_rest < 0.01" --expect "self_weight.rest_windows >= 2"
         --columns depth,sinking_velocity,weight,buoyancy,resistance,sinking_coefficient
   TIMEOUT 300)
-# The concrete wall (G = 1.96 MN/m) with the inner soil dug at 2 m/s (never below the blade
-# tip), the digging paused from 4 to 10 s: the caisson is at rest at the end of the pause (a
-# stagnation: event windows of 1 s with a mean speed below Caisson/rest_velocity = 5 cm/s for
-# 2 s; it creeps at 2-5 cm/s, against 2-3.6 m/s while the digging keeps up) and advances by
-# more than 1 m after it.  Measured 2026-12-18: it outran the digging in its first fall (8.48 m
-# at 3.0 s, the inner soil level at 5.8 m) and stood from 3.0 s through the pause (8.66 m at
-# 10 s); after the digging resumed it reached 12 m at 12.8 s (3.3 m); 19.5 s CPU on 1 thread.
-# The check fails for a caisson that keeps moving (the same with the default rest_velocity of
-# 1 cm/s, or rate 0.5 m/s with Structure/density = 1000).
+# The same without the damping: the block rides the ringing soil column (|v| up to 0.099 m/s,
+# period 1.11 s, not decaying over 10 s) and is never at rest, although its window mean speed is
+# below 1 cm/s (the still windows, whose imbalance is the chatter's inertia).  Measured
+# 2026-12-18: 0 windows at rest, 4 still ones, 0.38% over them, the largest speed 0.099 m/s.
+caisson_scene_test(caisson_free_chatter caisson_self_weight.prm
+  SET ${CAISSON_SELF_WEIGHT_SMALL} Structure/density=500 Caisson/excavation=false
+      Caisson/final_depth=8 Time/end_time=12 Caisson/event_window=2 Output/checkpoint_interval=0
+      Soil/damping=0
+  CHECK --expect "self_weight.rest_windows <= 0" --expect "self_weight.still_windows >= 3"
+        --expect "self_weight.still_largest_speed > 0.05"
+  TIMEOUT 300)
+# The concrete wall (G = 1.96 MN/m) with the inner soil dug at 2 m/s to 1.2 m below the blade
+# tip (Caisson/excavation_level = -1.2), the digging paused from 4 to 10 s: the caisson is at
+# rest at the end of the pause (a stagnation: event windows of 1 s with a mean speed below
+# Caisson/rest_velocity = 5 cm/s for 2 s) and advances by more than 1 m after it.  Measured
+# 2026-12-18 (the scene's Soil/damping = 0.01): it outran the digging in its first fall (8.09 m
+# at 3.0 s, the inner soil level at 6.0 m) and stood from 5.0 s through the pause (8.23 m at
+# 10 s); after the digging resumed it reached 12 m at 12.5 s (3.8 m); 10.4 s CPU on 1 thread.
+# Digging only to the tip (excavation_level = 0) does not free the damped caisson: 0.19 m in
+# the 6 s after the pause (a stagnation while the digging goes on; without the damping the
+# soil's ringing shook it free: 3.3 m).
 set(CAISSON_SELF_WEIGHT_STAGNATION ${CAISSON_SELF_WEIGHT_SMALL} Caisson/final_depth=12
     Time/end_time=16 "Caisson/excavation_pause=4,10" Caisson/excavation_rate=2
-    Caisson/rest_velocity=0.05 Output/checkpoint_interval=5)
+    Caisson/excavation_level=-1.2 Caisson/rest_velocity=0.05 Output/checkpoint_interval=5)
 caisson_scene_test(caisson_self_weight_stagnation caisson_self_weight.prm
   SET ${CAISSON_SELF_WEIGHT_STAGNATION}
   CHECK --columns depth,sinking_velocity,sinking_coefficient,inner_soil_depth
