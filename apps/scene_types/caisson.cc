@@ -554,7 +554,7 @@ private:
   double rest_largest_speed_ = 0; ///< the largest |v| of any step in a window at rest [m/s]
   /// the same over the still windows (mean speed below rest_velocity, whatever the chatter)
   double balance_still_ = NAN, still_windows_ = 0, still_largest_speed_ = 0;
-  double rest_run_start_ = NAN, rest_run_depth_ = NAN; ///< the current run of windows at rest
+  double rest_run_start_ = NAN, rest_run_depth_ = NAN; ///< the current run of still windows
   bool in_stagnation_ = false, in_sudden_ = false;
   std::vector<SinkingEvent> stagnations_, sudden_sinkings_;
   /// The EPWP of largest magnitude of the water now, and over the run (value [Pa], time [s],
@@ -630,8 +630,8 @@ void CaissonScene::declare_caisson(ParameterVisitor& v) {
          "of it (a caisson that chatters faster is not at rest: its window's inertia M dv / (G "
          "T) can reach 2 rest_peak_velocity / (g T))");
   v.real("stagnation_duration", stagnation_duration_, "s", Range::positive(),
-         "Structure/Motion/mode = free: windows at rest for at least this long are a "
-         "stagnation event");
+         "Structure/Motion/mode = free: still windows (rest_velocity) for at least this long "
+         "are a stagnation event");
   v.real("sudden_sinking_velocity", sudden_sinking_velocity_, "m/s", Range::positive(),
          "Structure/Motion/mode = free: a window whose mean sinking speed exceeds this starts a "
          "sudden-sinking event");
