@@ -88,31 +88,7 @@ public:
                         std::vector<double>& part_rz, std::vector<double>& part_rr,
                         Workspace& workspace) const;
 
-private:
-  static constexpr std::size_t unknowns_per_chunk = 128, blocks_per_chunk = 16;
-
-  /// Groups the unknowns, at their grouping positions, into the blocks.
-  void group(const Vector& at, double edge, double overlap);
-  /// The weight of unknown k in the residual norm (1 unless build_dual gave weights).
-  double residual_weight(std::size_t k) const {
-    return residual_weight_.empty() ? 1.0 : residual_weight_[k];
-  }
-  /// Places every block's (zeroed) s x s inverse in inverse_ and sets largest_; returns the
-  /// number of blocks.
-  std::size_t size_inverses();
-  /// Sizes the inverses, then for every block (in parallel, each thread with its own scratch
-  /// made ready by prepare(scratch)) assemble(members, s, a, scratch) fills the zeroed block
-  /// `a`'s lower triangle and the block is inverted.
-  template <class Prepare, class Assemble>
-  void invert_blocks(const Prepare& prepare, const Assemble& assemble);
-  /// inverse_f_ = inverse_ rounded to float (the products' copy).
-  void store_single();
-  /// Assembles and inverts every block of M + kick B^T D B.
-  void factorise(const DragOperator<dim>& drag, const std::vector<double>& mass, double kick);
-  template <class Update>
-  void update_and_apply_overlapping(const Update& update, const Vector& r, Vector& z,
-                                    std::vector<double>& part_rz, std::vector<double>& part_rr,
-                                    Workspace& workspace) const;
+  // ---- the block product (public for its unit test) ----
 
   /// The column stride of the float copy of a block of s unknowns: s rounded up to a multiple
   /// of 8 (one 512-bit vector of doubles), the padding zero.
@@ -169,6 +145,33 @@ private:
       for (std::size_t i = 0; i < ld; ++i)
         z[static_cast<std::size_t>(c) * ld + i] = acc[c][i];
   }
+
+private:
+  static constexpr std::size_t unknowns_per_chunk = 128, blocks_per_chunk = 16;
+
+  /// Groups the unknowns, at their grouping positions, into the blocks.
+  void group(const Vector& at, double edge, double overlap);
+  /// The weight of unknown k in the residual norm (1 unless build_dual gave weights).
+  double residual_weight(std::size_t k) const {
+    return residual_weight_.empty() ? 1.0 : residual_weight_[k];
+  }
+  /// Places every block's (zeroed) s x s inverse in inverse_ and sets largest_; returns the
+  /// number of blocks.
+  std::size_t size_inverses();
+  /// Sizes the inverses, then for every block (in parallel, each thread with its own scratch
+  /// made ready by prepare(scratch)) assemble(members, s, a, scratch) fills the zeroed block
+  /// `a`'s lower triangle and the block is inverted.
+  template <class Prepare, class Assemble>
+  void invert_blocks(const Prepare& prepare, const Assemble& assemble);
+  /// inverse_f_ = inverse_ rounded to float (the products' copy).
+  void store_single();
+  /// Assembles and inverts every block of M + kick B^T D B.
+  void factorise(const DragOperator<dim>& drag, const std::vector<double>& mass, double kick);
+  template <class Update>
+  void update_and_apply_overlapping(const Update& update, const Vector& r, Vector& z,
+                                    std::vector<double>& part_rz, std::vector<double>& part_rr,
+                                    Workspace& workspace) const;
+
   /// Gathers r over the members of block g (component by component) into the workspace, returns
   /// the block's size.
   std::size_t gather_block(std::size_t g, const Vector& r, Workspace& ws) const {

@@ -315,7 +315,9 @@ RateStatistics SoilModel<dim>::compute_rates(SoilPhase<dim>& s, const CellGrid<d
   const double modulus = dp_.constrained_modulus();
 
   s.stress_rho2.resize(s.size());
-  for (std::size_t k = 0; k < s.size(); ++k) {
+#pragma omp parallel for schedule(static)
+  for (long kk = 0; kk < n; ++kk) {
+    const auto k = static_cast<std::size_t>(kk);
     s.volume[k] = s.m[k] / s.rho[k];
     s.c[k] = std::sqrt(modulus / s.rho[k]);
     s.stress_rho2[k] = in_plane<dim>(s.stress[k]) / (s.rho[k] * s.rho[k]);

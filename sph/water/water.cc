@@ -477,8 +477,10 @@ void WaterModel<dim>::compute_density_gradient(WaterPhase<dim>& w, const CellGri
   w.grad_rho.resize(w.size());
   w.L.resize(w.size());
   w.volume.resize(w.size());
-  for (std::size_t b = 0; b < w.size(); ++b)
-    w.volume[b] = w.m[b] / w.rho[b];
+#pragma omp parallel for schedule(static)
+  for (long bb = 0; bb < n; ++bb)
+    w.volume[static_cast<std::size_t>(bb)] =
+        w.m[static_cast<std::size_t>(bb)] / w.rho[static_cast<std::size_t>(bb)];
   const double* rho_diff = w.rho_diff.data();
   const Visibility<dim> vis = visibility<dim>(w, w);
 #pragma omp parallel for schedule(static)

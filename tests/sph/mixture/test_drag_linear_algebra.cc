@@ -1,5 +1,6 @@
 // The linear algebra of the implicit drag solve: the dense SPD block inversion against Eigen's
-// LLT, and the conjugate gradients template against Eigen's direct solve.
+// LLT, the blocks' float product, and the conjugate gradients template against Eigen's direct
+// solve.
 #include <catch2/catch.hpp>
 
 #include <omp.h>
@@ -181,4 +182,52 @@ TEST_CASE("conjugate_gradients stops at once when the start solves the system",
   const CgResult result = conjugate_gradients(DenseOperator{a}, jacobi, b, u, 1e-14, 10);
   CHECK(result.iterations == 0);
   CHECK(result.residual_norm == 0.0);
+}
+
+TEST_CASE("The blocks' float product is the float-rounded inverse applied exactly",
+          "[sph][mixture][linalg]") {
+  // BlockPreconditioner::block_product applies a block's inverse from its float copy (column
+  // stride padded to 8): it must equal the product of the float-rounded matrix to double
+  // round-off (so the preconditioner is a fixed symmetric matrix, as CG needs), and the double
+  // product to the float rounding of the entries (2^-24 relative per entry).  Sizes: one to
+  // four register-held accumulators (s <= 32) and the general loop (40).
+  using P = BlockPreconditioner<2>;
+  Random rnd;
+  for (const std::size_t s : {std::size_t{1}, std::size_t{5}, std::size_t{8}, std::size_t{16},
+                              std::size_t{23}, std::size_t{32}, std::size_t{40}}) {
+    CAPTURE(s);
+    const Eigen::MatrixXd a = random_spd(static_cast<int>(s), rnd).inverse();
+    const std::size_t ld = P::padded(s);
+    CHECK(ld % 8 == 0);
+    CHECK(ld >= s);
+    CHECK(ld < s + 8);
+    std::vector<float> af(s * ld, 0.0f);
+    for (std::size_t q = 0; q < s; ++q)
+      for (std::size_t i = 0; i < ld; ++i)
+        af[q * ld + i] =
+            i < s
+                ? static_cast<float>(a(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(q)))
+                : 0.0f;
+    std::vector<double> y(2 * s), z(2 * ld, -7.0);
+    for (auto& v : y)
+      v = rnd();
+    P::block_product(af.data(), s, y.data(), z.data());
+    double exact_error = 0.0, rounding_error = 0.0;
+    for (std::size_t c = 0; c < 2; ++c)
+      for (std::size_t i = 0; i < s; ++i) {
+        double rounded = 0.0, exact = 0.0, magnitude = 0.0;
+        for (std::size_t q = 0; q < s; ++q) {
+          const double aiq = a(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(q));
+          rounded += static_cast<double>(af[q * ld + i]) * y[c * s + q];
+          exact += aiq * y[c * s + q];
+          magnitude += std::abs(aiq * y[c * s + q]);
+        }
+        const double zi = z[c * ld + i];
+        exact_error = std::max(exact_error, std::abs(zi - rounded) / (magnitude + 1e-300));
+        rounding_error = std::max(rounding_error, std::abs(zi - exact) / (magnitude + 1e-300));
+      }
+    CHECK(exact_error < 1e-14);     // double round-off of an s-term sum
+    CHECK(rounding_error < 6.0e-8); // 2^-24 = 5.96e-8 per entry, relative to sum |a y|
+    CHECK(rounding_error > 0.0);    // it really is the float copy
+  }
 }
