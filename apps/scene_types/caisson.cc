@@ -832,10 +832,14 @@ std::vector<sph::Vec<2>> CaissonScene::initial_lattice(const sph::Vec<2>& lo,
   // shakes the whole block), is not generated: the lattice's dx/2 from a face on a lattice
   // line is kept.
   const auto& g = structure_.geometry;
-  const double xo = g.x_outer, xi = g.x_inner(), yt = soil_depth_ - initial_depth_;
-  const double yb = yt + g.bevel_height(), ytop = yt + g.height;
-  const std::vector<sph::Vec<2>> outline = {
-      {xo, yt}, {xo - g.tip_width, yt}, {xi, yb}, {xi, ytop}, {xo, ytop}, {xo, yt}};
+  const double xo = g.x_outer, yt = soil_depth_ - initial_depth_;
+  // coupling::caisson_wall_outline (one segment per face), at the tip's height and closed by the
+  // wall's top
+  const auto wall = coupling::caisson_wall_outline(g, g.height + g.thickness);
+  std::vector<sph::Vec<2>> outline;
+  for (std::size_t k = 0; k < wall.n_vertices(); ++k)
+    outline.emplace_back(wall.points[2 * k], wall.points[2 * k + 1] + yt);
+  outline.push_back(outline.front());
   const double d0 = contact_.distance * dx_ * (1.0 - 1e-9);
   const auto inside = [&](const sph::Vec<2>& p) {
     const double s = p[1] - yt;
@@ -940,19 +944,20 @@ void CaissonScene::track_events(const FaceForces& forces, const double f_w, cons
   // vertical ringing, docs/caisson.md: a window mean of zero is no rest, and its inertia
   // M dv / (G T) is what the balance would measure)
   const bool still = std::abs(mean_speed) < rest_velocity_;
-  const double imbalance = std::abs(force_imbalance(event_.forces));
   if (still) {
-    balance_still_ = std::isnan(balance_still_) ? imbalance : std::max(balance_still_, imbalance);
+    const double imbalance = std::abs(force_imbalance(event_.forces));
+    // the largest so far (NaN: none yet)
+    const auto raise = [](double& worst, double v) {
+      worst = std::isnan(worst) ? v : std::max(worst, v);
+    };
+    raise(balance_still_, imbalance);
     ++still_windows_;
     still_largest_speed_ = std::max(still_largest_speed_, event_.max_speed);
-  }
-  if (still && event_.max_speed < rest_peak_velocity_) {
-    balance_at_rest_ =
-        std::isnan(balance_at_rest_) ? imbalance : std::max(balance_at_rest_, imbalance);
-    ++rest_windows_;
-    rest_largest_speed_ = std::max(rest_largest_speed_, event_.max_speed);
-  }
-  if (still) {
+    if (event_.max_speed < rest_peak_velocity_) {
+      raise(balance_at_rest_, imbalance);
+      ++rest_windows_;
+      rest_largest_speed_ = std::max(rest_largest_speed_, event_.max_speed);
+    }
     if (std::isnan(rest_run_start_)) {
       rest_run_start_ = event_.t0;
       rest_run_depth_ = event_.depth0;

@@ -14,11 +14,10 @@ void add_correction_moments(std::vector<Mat<dim>>& m, const std::vector<Vec<dim>
   for (long ia = 0; ia < n; ++ia) {
     const auto a = static_cast<std::size_t>(ia);
     Mat<dim> sum = Mat<dim>::Zero();
-    // x_ba (x) grad_a W_ab = -F x_ab x_ab^T
     for_each_visible_neighbour(grid, source, x[a], a, kernel.support2(), visibility,
                                [&](int jb, const Vec<dim>& xab, double r2) {
-                                 const double f = kernel.f(std::sqrt(r2));
-                                 sum -= (volume[jb] * f) * (xab * xab.transpose());
+                                 sum += correction_moment<dim>(volume[jb] * kernel.f(std::sqrt(r2)),
+                                                               xab);
                                });
     m[a] += sum;
   }
@@ -30,8 +29,7 @@ void invert_correction(std::vector<Mat<dim>>& m, double min_det) {
 #pragma omp parallel for schedule(static)
   for (long ia = 0; ia < n; ++ia) {
     auto& ma = m[static_cast<std::size_t>(ia)];
-    const double det = ma.determinant();
-    ma = det > min_det ? Mat<dim>(ma.inverse()) : Mat<dim>::Identity();
+    ma = inverted_correction<dim>(ma, min_det);
   }
 }
 

@@ -33,6 +33,18 @@ void add_correction_moments(std::vector<Mat<dim>>& m, const std::vector<Vec<dim>
 /// The default det M_a below which invert_correction keeps the plain gradient.
 constexpr double kCorrectionMinDeterminant = 0.25;
 
+/// One neighbour's term of M_a: V_b x_ba (x) grad_a W_ab = -(V_b F) x_ab x_ab^T, given V_b F.
+template <int dim>
+Mat<dim> correction_moment(double volume_f, const Vec<dim>& xab) {
+  return -(volume_f * (xab * xab.transpose()));
+}
+
+/// L_a from the summed M_a: its inverse where det M_a > min_det, the identity elsewhere.
+template <int dim>
+Mat<dim> inverted_correction(const Mat<dim>& m, double min_det = kCorrectionMinDeterminant) {
+  return m.determinant() > min_det ? Mat<dim>(m.inverse()) : Mat<dim>::Identity();
+}
+
 /// Replaces every M_a by its inverse where det M_a > min_det, by the identity elsewhere.
 template <int dim>
 void invert_correction(std::vector<Mat<dim>>& m, double min_det = kCorrectionMinDeterminant);

@@ -489,14 +489,14 @@ void WaterModel<dim>::compute_density_gradient(WaterPhase<dim>& w, const CellGri
     const double rha = rho_diff[a];
     Vec<dim> g = Vec<dim>::Zero();
     Mat<dim> moments = Mat<dim>::Zero();
-    // x_ba (x) grad_a W_ab = -F x_ab x_ab^T
     for_each_visible_neighbour(grid, water_cells, w.x[a], a, kernel.support2(), vis,
                                [&](int jb, const Vec<dim>& xab, double r2) {
                                  const auto b = static_cast<std::size_t>(jb);
                                  const double f = kernel.f(std::sqrt(r2));
-                                 moments -= (w.volume[b] * f) * (xab * xab.transpose());
+                                 moments += correction_moment<dim>(w.volume[b] * f, xab);
                                  g += (w.volume[b] * (rho_diff[b] - rha) * f) * xab;
                                });
+    // M_a summed into a zeroed matrix phase by phase, as compute_gradient_correction does
     Mat<dim> m = Mat<dim>::Zero();
     m += moments;
     // The wall dummies carry the (intrinsic) density extrapolated from the water, which continues
@@ -507,13 +507,12 @@ void WaterModel<dim>::compute_density_gradient(WaterPhase<dim>& w, const CellGri
                          [&](int jw, const Vec<dim>& xab, double r2) {
                            const auto b = static_cast<std::size_t>(jw);
                            const double f = kernel.f(std::sqrt(r2));
-                           wall_moments -= (walls->volume[b] * f) * (xab * xab.transpose());
+                           wall_moments += correction_moment<dim>(walls->volume[b] * f, xab);
                            g += (walls->volume[b] * (walls->rho[b] - rha) * f) * xab;
                          });
       m += wall_moments;
     }
-    const double det = m.determinant();
-    w.L[a] = det > kCorrectionMinDeterminant ? Mat<dim>(m.inverse()) : Mat<dim>::Identity();
+    w.L[a] = inverted_correction<dim>(m);
     w.grad_rho[a] = w.L[a] * g;
   }
 }
