@@ -11,7 +11,6 @@
 #include <limits>
 
 #include "common/error.h"
-#include "sph/core/counting_sort.h"
 
 namespace caisson::sph {
 
@@ -46,37 +45,40 @@ void DragOperator<dim>::finish() {
   const auto n_entries = static_cast<std::size_t>(row_start_[n_rows]);
   col_.resize(n_entries);
   weight_.resize(n_entries);
-  entry_row_.resize(n_entries);
   // each thread's buffer at its offset (in parallel: the buffers are disjoint)
   const long n_buffers = static_cast<long>(row_buffers_.size());
   std::vector<std::size_t> offset(row_buffers_.size() + 1, 0);
   for (std::size_t t = 0; t < row_buffers_.size(); ++t)
     offset[t + 1] = offset[t] + row_buffers_[t].size();
-  const long nr = static_cast<long>(n_rows);
-#pragma omp parallel
-  {
-#pragma omp for schedule(static) nowait
-    for (long tt = 0; tt < n_buffers; ++tt) {
-      const auto t = static_cast<std::size_t>(tt);
-      std::size_t k = offset[t];
-      for (const auto& e : row_buffers_[t]) {
-        col_[k] = e.col;
-        weight_[k] = e.weight;
-        ++k;
-      }
+#pragma omp parallel for schedule(static)
+  for (long tt = 0; tt < n_buffers; ++tt) {
+    const auto t = static_cast<std::size_t>(tt);
+    std::size_t k = offset[t];
+    for (const auto& e : row_buffers_[t]) {
+      col_[k] = e.col;
+      weight_[k] = e.weight;
+      ++k;
     }
-#pragma omp for schedule(static)
-    for (long ii = 0; ii < nr; ++ii)
-      for (int q = row_start_[static_cast<std::size_t>(ii)];
-           q < row_start_[static_cast<std::size_t>(ii) + 1]; ++q)
-        entry_row_[static_cast<std::size_t>(q)] = static_cast<int>(ii);
   }
-  // The transpose (counting sort by column, deterministic: each column's entries in increasing
-  // row order) and the diagonal of B^T D B, each column's sum in that order.
+  // The transpose, a counting sort by column that writes the entries' weights and rows
+  // directly (deterministic: each column's entries in increasing row order), then the diagonal
+  // of B^T D B, each column's sum in that order.
   const std::size_t n = n_unknowns_;
-  counting_sort(col_, n, col_start_, col_entry_);
+  col_start_.assign(n + 1, 0);
+  for (const int c : col_)
+    ++col_start_[static_cast<std::size_t>(c) + 1];
+  for (std::size_t c = 0; c < n; ++c)
+    col_start_[c + 1] += col_start_[c];
   transposed_weight_.resize(n_entries);
   transposed_row_.resize(n_entries);
+  fill_.assign(col_start_.begin(), col_start_.end() - 1);
+  for (std::size_t i = 0; i < n_rows; ++i)
+    for (int q = row_start_[i]; q < row_start_[i + 1]; ++q) {
+      const auto e = static_cast<std::size_t>(
+          fill_[static_cast<std::size_t>(col_[static_cast<std::size_t>(q)])]++);
+      transposed_weight_[e] = weight_[static_cast<std::size_t>(q)];
+      transposed_row_[e] = static_cast<int>(i);
+    }
   diag_.resize(n);
   const long nl = static_cast<long>(n);
 #pragma omp parallel for schedule(static)
@@ -84,12 +86,9 @@ void DragOperator<dim>::finish() {
     const auto k = static_cast<std::size_t>(kk);
     double diagonal = 0.0;
     for (int e = col_start_[k]; e < col_start_[k + 1]; ++e) {
-      const auto q = static_cast<std::size_t>(col_entry_[static_cast<std::size_t>(e)]);
-      const double w = weight_[q];
-      const int row = entry_row_[q];
-      transposed_weight_[static_cast<std::size_t>(e)] = w;
-      transposed_row_[static_cast<std::size_t>(e)] = row;
-      diagonal += d_[static_cast<std::size_t>(row)] * w * w;
+      const double w = transposed_weight_[static_cast<std::size_t>(e)];
+      diagonal +=
+          d_[static_cast<std::size_t>(transposed_row_[static_cast<std::size_t>(e)])] * w * w;
     }
     diag_[k] = diagonal;
   }

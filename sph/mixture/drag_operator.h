@@ -129,8 +129,9 @@ private:
   std::vector<int> row_start_, col_;
   std::vector<double> weight_;
   std::vector<double> d_; ///< D per row
-  // the transpose: for every column, the indices into col_/weight_ of its entries, and rows
-  std::vector<int> col_start_, col_entry_, entry_row_;
+  // the transpose: column k's entries are [col_start_[k], col_start_[k + 1]) of the arrays
+  // below; fill_ is finish()'s scratch
+  std::vector<int> col_start_, fill_;
   std::vector<double> diag_;              ///< (B^T D B)_kk
   std::vector<double> transposed_weight_; ///< weight_ in column order
   std::vector<int> transposed_row_;       ///< the row of each entry, in column order
