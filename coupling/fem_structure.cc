@@ -38,6 +38,15 @@ struct FemStructure::Impl {
   CsvWriter sections_csv;
   std::string sections_path;
 
+  /// The largest nodal displacement relative to the frame [m].
+  double max_displacement() const {
+    const std::vector<double>& u = wall->displacements();
+    double u_max = 0.0;
+    for (std::size_t i = 0; 2 * i < u.size(); ++i)
+      u_max = std::max(u_max, std::hypot(u[2 * i], u[2 * i + 1]));
+    return u_max;
+  }
+
   /// The surface the particles see: the deformed wall moving with the frame's velocity
   /// (contact_velocity = frame) or with the FE nodal velocities added (full).
   void update_surface(const RigidMotion& frame, ContactSurface& surface) {
@@ -124,6 +133,16 @@ void FemStructure::advance(const double t, const double dt) {
   if (frame_.parameters().mode == FrameMotionParameters::Mode::free && impl_->gravity != 0)
     impl_->elastic->set_body_force_scale((impl_->gravity + frame_.acceleration()) / impl_->gravity);
   impl_->wall->advance(frame_.time());
+  const double u_max = impl_->max_displacement();
+  const double limit = impl_->parameters.max_displacement_ratio * impl_->geometry.height;
+  if (!(u_max <= limit))
+    throw InstabilityError(
+        "Unstable: the FE wall's largest displacement relative to the frame is " +
+        format_real(u_max) + " m, more than Structure/FE/max_displacement_ratio = " +
+        format_real(impl_->parameters.max_displacement_ratio) + " of its height (" +
+        format_real(limit) +
+        " m): outside the linear, small-displacement FE model (a wall "
+        "this soft, Structure/youngs_modulus, needs a large-deformation model)");
   impl_->update_surface(frame_.motion(), surface_);
 }
 
@@ -131,9 +150,7 @@ std::vector<std::pair<std::string, double>> FemStructure::figures() const {
   const Impl& d = *impl_;
   auto f = Structure::figures();
   const std::vector<double>& u = d.wall->displacements();
-  double u_max = 0.0;
-  for (std::size_t i = 0; 2 * i < u.size(); ++i)
-    u_max = std::max(u_max, std::hypot(u[2 * i], u[2 * i + 1]));
+  const double u_max = d.max_displacement();
   f.emplace_back("tip_displacement_x", u[2 * d.tip_vertex]);
   f.emplace_back("tip_displacement_y", u[2 * d.tip_vertex + 1]);
   f.emplace_back("max_displacement", u_max);

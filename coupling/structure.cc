@@ -174,6 +174,10 @@ void FemStructureParameters::declare(ParameterVisitor& v) {
            "velocity (frame; the deformation enters through the surface position) or with the "
            "FE nodal velocities added (full; the explicit coupling of the nodal velocities "
            "into the penalty is unstable at the light blade tip, see coupling/structure.h)");
+  v.real("max_displacement_ratio", max_displacement_ratio, "-", Range::open_closed(0.0, 1.0),
+         "the run stops when the wall's largest displacement (relative to the frame) exceeds "
+         "this fraction of its height: beyond it the linear, small-displacement FE model and "
+         "the contact's displacement mapping do not hold");
 }
 
 void FemStructureParameters::check(const std::string& section) const {

@@ -163,6 +163,10 @@ struct FemStructureParameters {
   /// unstable where a particle's penalty meets the light nodes of the sharp blade tip
   /// (docs/architecture.md, "Departures"; docs/caisson.md).
   ContactVelocity contact_velocity = ContactVelocity::frame;
+  /// The run stops (InstabilityError) when the wall's largest displacement relative to the
+  /// frame exceeds this fraction of the wall's height: the FE model is linear (small
+  /// displacements and rotations), and the contact maps its displacement onto the surface.
+  double max_displacement_ratio = 0.05;
 
   /// Declares (or reads) every entry; the caller enters the section.
   void declare(ParameterVisitor& v);

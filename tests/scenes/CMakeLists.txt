@@ -407,19 +407,19 @@ foreach(s ${CAISSON_MODE_CASE})
   list(APPEND CAISSON_SMALL_ARGS --set ${s})
 endforeach()
 # A soft FE caisson (E = 3e7 Pa, 24 m wall) stops with a message naming the cause (issue 5:
-# bounded or a clear stop).  Measured 2026-12-15: with the contact predicting against the
-# frame's velocity (Structure/FE/contact_velocity = frame, the default) it stops at 1.65 s: the
-# soft wall flaps (tip 7 m, far outside the small-displacement model) and throws 1% of the soil
-# out of the model.  (With contact_velocity = full it stopped at 0.97 s: the wall's vertex speed
-# grew until the contact step was 6.7e-6 s, then a water particle was crushed.)  The
-# quasi-static soft wall stops as well (below).  Concrete (E = 3e10 Pa) with the dynamic wall
+# bounded or a clear stop): its largest FE displacement passes Structure/FE/max_displacement_ratio
+# = 0.05 of the wall's height (1.2 m) at 0.60 s (measured 2026-12-18, 1.28 m).  Before that stop
+# existed the run ended in other stops whose time depended on round-off (2026-12-15: 1.65 s, the
+# soft wall flapping with its tip 7 m off, 1% of the soil thrown out; with contact_velocity =
+# full 0.97 s, a crushed water particle) and, with the drag tolerance 1e-4, ran to its end with
+# the wall 2.3 m off its frame.  The quasi-static soft wall stops as well (below).  Concrete (E = 3e10 Pa) with the dynamic wall
 # runs to the end: 0.87% from the rigid total resistance (tip 24 mm; no reference says how much
 # that deflection should change the resistance: a regression bound, 3%; with contact_velocity
 # = full it was 7%, bound 10%); EPWP under the blade: with the caisson's numerics of issue 13
 # (h = 1.41 dx, split, corrected continuity) it is about -1 kPa at 2 m (-1.16 rigid, -0.97 kPa
 # FE, measured 2026-12-18), a few particles in the box, so the bound is absolute: 0.5 kPa, 2%
 # of the 26 kPa the box reads at 7 m.
-caisson_input_test(stability:caisson_soft_fem 3 "Unstable"
+caisson_input_test(stability:caisson_soft_fem 3 "Structure/FE/max_displacement_ratio"
   ${CAISSON_SCENES}/caisson.prm ${CAISSON_SMALL_ARGS} --set Structure/kind=fem
   --set Structure/youngs_modulus=3e7 --output ${CAISSON_TEST_OUT}/soft_fem_dynamic)
 set_tests_properties(stability:caisson_soft_fem PROPERTIES LABELS stability TIMEOUT 600)
@@ -434,8 +434,9 @@ set_tests_properties(caisson_rigid_vs_fem_concrete:compare PROPERTIES
                      FIXTURES_REQUIRED "caisson_mode_rigid;caisson_mode_fem_concrete"
                      LABELS validation)
 # The quasi-static FE wall (Structure/FE/dynamics = quasi_static) with a soft wall still stops with
-# a message naming the cause (the time step collapses under the 'contact' criterion).
-caisson_input_test(stability:caisson_soft_fem_quasi_static 3 "Unstable"
+# a message naming the cause (its displacement passes the small-displacement bound at 0.20 s;
+# before that bound existed, the time step collapsed under the 'contact' criterion).
+caisson_input_test(stability:caisson_soft_fem_quasi_static 3 "Structure/FE/max_displacement_ratio"
   ${CAISSON_SCENES}/caisson.prm ${CAISSON_SMALL_ARGS} --set Structure/kind=fem
   --set Structure/youngs_modulus=3e7 --set Structure/FE/dynamics=quasi_static
   --output ${CAISSON_TEST_OUT}/soft_fem)
