@@ -257,6 +257,25 @@ std::vector<TimeStepLimit> ParticleSystem<dim>::time_step_limits() const {
       limits.push_back({"soil_force", time_params_.force_factor * std::sqrt(h / r.max_acceleration),
                         "soil", r.max_acceleration_particle});
   }
+  if (time_params_.mixture_acoustic && mixture && soil && water && soil->size() > 0 &&
+      water->size() > 0) {
+    // The undrained P-wave of the drag-locked mixture (docs/validation.md, Terzaghi): where the
+    // drag holds the phases together, the skeleton's constrained modulus M and the pore water's
+    // K_f / n act on the saturated density, c_u^2 = (M + K_f / n) / ((1 - n) rho~_s + n rho~_f),
+    // faster than either phase's own speed when neither dominates (139 m/s against 92 and
+    // 100 m/s in consolidation.prm: the 40-row column's top rows went unstable at the phases'
+    // step).  M = rho_s c_s^2 and K_f = rho~_f c_f^2 from the phases' signal speeds; c_u^2 is
+    // the mean of c_s^2 and c_f^2 / n^2 weighted by rho_s and n rho~_f, so it exceeds c_s only
+    // where c_f / n > c_s (the caisson's deep water at c_f = 30 m/s: its step would be 0.4%
+    // smaller, so Time/mixture_acoustic is off by default).
+    const double n = soil_model->parameters().porosity;
+    const double rho_s = (1.0 - n) * soil_model->parameters().grain_density;
+    const double rho_f = water_model->parameters().reference_density;
+    const double cs = rates_.soil.max_signal_speed, cf = rates_.water.max_signal_speed;
+    const double cu = std::sqrt((rho_s * cs * cs + rho_f * cf * cf / n) / (rho_s + n * rho_f));
+    if (n > 0 && cu > 0)
+      limits.push_back({"mixture_acoustic", time_params_.acoustic_factor * h / cu, "", -1});
+  }
   if (contact) {
     const double limit = contact->time_step_limit();
     if (std::isfinite(limit))

@@ -22,6 +22,11 @@ void TimeSteppingParameters::declare(ParameterVisitor& v, const std::string& end
          "An automatic step below this stops the run as unstable");
   v.integer("reorder_interval", reorder_interval, Range::closed(0, 1e9),
             "Sort the particles by cell every N steps for memory locality; 0 = never");
+  v.flag("mixture_acoustic", mixture_acoustic,
+         "With soil and pore water: bound the step also by the undrained P-wave of the mixture, "
+         "dt <= C_a h / c_u, c_u^2 = (M + K_f / n) / ((1 - n) rho_s + n rho_f) with M and K_f "
+         "from the phases' signal speeds; it exceeds both phases' speeds where neither "
+         "dominates (docs/validation.md, Terzaghi)");
 }
 
 void TimeSteppingParameters::check(const std::string& section) const {

@@ -14,6 +14,8 @@
 ///   acoustic  dt <= C_a h / max_a (c_a + |v_a|)
 ///   force     dt <= C_f sqrt(h / max_a |a_a|)
 ///   viscous   dt <= C_v h^2 rho0 / mu
+///   mixture   dt <= C_a h / c_u (optional): c_u^2 = (M + K_f / n) / rho_sat, the undrained P-wave
+///             of soil and pore water held together by the drag
 /// The smallest limit wins; its name goes to the time series (`dt_criterion`).
 
 #include <functional>
@@ -35,6 +37,10 @@ struct TimeSteppingParameters {
   double max_dt = 1.0;           ///< upper bound of the automatic step [s]
   double min_dt = 1e-12;         ///< a step below this stops the run as unstable [s]
   int reorder_interval = 20;     ///< sort particles by cell every N steps (0 = never)
+  /// With soil and pore water: bound the step also by the undrained P-wave of the drag-locked
+  /// mixture, dt <= C_a h / c_u (ParticleSystem::time_step_limits).  Off by default, so that
+  /// the scenes whose step it would change (the caisson's, by 0.4%) keep their results.
+  bool mixture_acoustic = false;
 
   /// Declares (or reads) every entry; a non-empty `end_time_doc` replaces the documentation of
   /// end_time (for a scene that takes its end time from other parameters and ignores it).
