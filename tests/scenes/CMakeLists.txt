@@ -160,16 +160,25 @@ caisson_scene_test(saturated_column saturated_column.prm
         --expect "errors.sigma_h_rel_l2 < 0.03" --columns pwp_error,sigma_v_error
         --png saturated_column.png)
 # Terzaghi consolidation, 20 rows, to T_v = 0.2: u(z)/u0 (u0 of the carried load) against the
-# series, L2 in units of u0, bound 0.05 (issue 13, item 5d; measured 0.039, 0.022, 0.019 at T_v =
-# 0.05, 0.1, 0.2 with the Shepard porosity and no wall drag rows; 0.035, 0.050, 0.079 before);
-# the carried load within 10% of the applied one (measured 1.053).
+# series, L2 in units of u0, bound 0.03 (issue 13, item 5d asks 0.05; measured 0.016, 0.020,
+# 0.020 at T_v = 0.05, 0.1, 0.2 and U 0.016 with the mixture's acoustic step; 0.039, 0.022,
+# 0.019 at the phases' step; 0.035, 0.050, 0.079 before the Shepard porosity and the removal of
+# the wall drag rows); the carried load within 10% of the applied one (measured 1.053).
 caisson_scene_test(consolidation consolidation.prm
   SET Consolidation/end_time_factor=0.2 "Consolidation/compare_at=0.05,0.1,0.2"
       Output/particle_interval=1
-  CHECK --expect "errors.u_l2_Tv_0.05 < 0.05" --expect "errors.u_l2_Tv_0.1 < 0.05"
-        --expect "errors.u_l2_Tv_0.2 < 0.05" --expect "errors.U_l2 < 0.05"
+  CHECK --expect "errors.u_l2_Tv_0.05 < 0.03" --expect "errors.u_l2_Tv_0.1 < 0.03"
+        --expect "errors.u_l2_Tv_0.2 < 0.03" --expect "errors.U_l2 < 0.03"
         --expect "load_carried_over_applied < 1.1" --expect "load_carried_over_applied > 0.9"
         --columns T_v,U,U_reference --png consolidation.png)
+# The 40-row column to T_v = 0.05 (validation.md, Terzaghi): at the phases' own acoustic step its
+# top rows went unstable (velocities of 2-6 m/s, u L2 0.091 at T_v = 0.05, q_c = 1.124 q); with
+# Time/mixture_acoustic (the undrained P-wave, consolidation.prm) 0.006 and 1.026 q.  Bounds
+# 0.03 and 1.06.
+caisson_scene_test(consolidation_40rows consolidation.prm
+  SET Consolidation/dx=0.025 Consolidation/end_time_factor=0.05 "Consolidation/compare_at=0.05"
+      Output/particle_interval=0 Output/plots=false
+  CHECK --expect "errors.u_l2_Tv_0.05 < 0.03" --expect "load_carried_over_applied < 1.06")
 # The undrained oedometric split with the caisson's numerics (issue 13, items 5b and 5c;
 # validation.md): k = 1e-9 m/s, loaded over 0.1 s, held to 0.47 s; per row the pore water's share
 # of the total vertical stress change against 1 / (1 + n M / K_f(z)) with the Tait tangent K_f at
