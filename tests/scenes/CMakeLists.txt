@@ -172,9 +172,9 @@ caisson_scene_test(consolidation consolidation.prm
         --expect "load_carried_over_applied < 1.1" --expect "load_carried_over_applied > 0.9"
         --columns T_v,U,U_reference --png consolidation.png)
 # The 40-row column to T_v = 0.05 (validation.md, Terzaghi): at the phases' own acoustic step its
-# top rows went unstable (velocities of 2-6 m/s, u L2 0.091 at T_v = 0.05, q_c = 1.124 q); with
-# Time/mixture_acoustic (the undrained P-wave, consolidation.prm) 0.006 and 1.026 q.  Bounds
-# 0.03 and 1.06.
+# top rows went unstable (velocities of 2-6 m/s; this test then measured u L2 0.055 at T_v =
+# 0.05 and q_c = 1.124 q); with Time/mixture_acoustic (the undrained P-wave, consolidation.prm)
+# 0.0086 and 1.026 q (9720 steps, 30 s).  Bounds 0.03 and 1.06.
 caisson_scene_test(consolidation_40rows consolidation.prm
   SET Consolidation/dx=0.025 Consolidation/end_time_factor=0.05 "Consolidation/compare_at=0.05"
       Output/particle_interval=0 Output/plots=false
