@@ -229,31 +229,34 @@ public:
   }
 
   std::vector<std::string> columns() const override {
-    return {"depth",
-            "outer_friction",
-            "inner_friction",
-            "blade_resistance",
-            "total_resistance",
-            "water_force_y",
-            "epwp_blade",
-            "contacts",
-            "soil_particles",
-            "removed_soil_mass",
-            "excavation_momentum_error",
-            "out_water_particles",
-            "out_soil_particles",
-            "drag_iterations",
-            "water_level",
-            "epwp_abs_max",
-            "sinking_velocity",
-            "weight",
-            "buoyancy",
-            "water_excess_force",
-            "resistance",
-            "sinking_coefficient",
-            "force_imbalance",
-            "inner_soil_depth",
-            "excavating"};
+    std::vector<std::string> names = {"depth",
+                                      "outer_friction",
+                                      "inner_friction",
+                                      "blade_resistance",
+                                      "total_resistance",
+                                      "water_force_y",
+                                      "epwp_blade",
+                                      "contacts",
+                                      "soil_particles",
+                                      "removed_soil_mass",
+                                      "excavation_momentum_error",
+                                      "out_water_particles",
+                                      "out_soil_particles",
+                                      "drag_iterations",
+                                      "water_level",
+                                      "epwp_abs_max",
+                                      "sinking_velocity",
+                                      "weight",
+                                      "buoyancy",
+                                      "water_excess_force",
+                                      "resistance",
+                                      "sinking_coefficient",
+                                      "force_imbalance",
+                                      "inner_soil_depth",
+                                      "excavating"};
+    if (!epwp_wide_box_.empty())
+      names.push_back("epwp_blade_wide");
+    return names;
   }
 
   std::vector<double> values() override {
@@ -285,6 +288,10 @@ public:
                                a.time > 0 ? force_imbalance(a) : NAN,
                                soil_depth_ - inner_level_,
                                excavating_now() ? 1.0 : 0.0};
+    if (!epwp_wide_box_.empty()) // sampled at the row's step (no state: restarts unchanged)
+      out.push_back(epwp_in_box(tip_x() - 0.5 * (structure_.geometry.thickness + epwp_wide_box_[0]),
+                                tip_x() - 0.5 * (structure_.geometry.thickness - epwp_wide_box_[0]),
+                                tip_y() - epwp_wide_box_[1], tip_y(), nullptr));
     if (a.time > 0) {
       resistance_rows_.push_back({depth(), a.outer_friction / t, a.inner_friction / t, a.blade / t,
                                   total, a.epwp_time > 0 ? a.epwp_blade / a.epwp_time : NAN});
@@ -510,6 +517,9 @@ private:
   double schedule_hold_end() const;
   /// Mean EPWP of the water particles in the box below the blade (and their largest value).
   double epwp_under_blade(double* max_value) const;
+  /// Mean EPWP of the water particles in the box [x0, x1] x [y0, y1] (NaN if none; and their
+  /// largest value).
+  double epwp_in_box(double x0, double x1, double y0, double y1, double* max_value) const;
   /// The points of the bevel-normal profile: distance d = spacing, 2 spacing, ... up to
   /// Caisson/epwp_normal_length from the bevel's midpoint along its outward normal, and their
   /// world position (d, x, y).
@@ -535,6 +545,7 @@ private:
   std::vector<double> water_level_band_; // empty: level_band()'s default
   double window_ = 1.0, band_ = 3.0, epwp_box_height_ = 4.8, max_out_fraction_ = 0.01;
   double epwp_normal_length_ = 12.0, epwp_normal_spacing_ = 0.5;
+  std::vector<double> epwp_wide_box_; ///< Caisson/epwp_wide_box (width, height); empty: off
   ExcavationControl excavation_control_ = ExcavationControl::advance;
   double excavation_interval_ = 10.0, excavation_rate_ = 0.1, time_scale_ = 1.0, ballast_ = 0.0;
   std::vector<double> excavation_pause_; // empty: none; else from, to [s, times S]
@@ -669,6 +680,12 @@ void CaissonScene::declare_caisson(ParameterVisitor& v) {
          "of a noisy quantity)");
   v.real("epwp_box_height", epwp_box_height_, "m", Range::positive(),
          "Height of the box below the blade over which the EPWP is averaged");
+  v.reals("epwp_wide_box", epwp_wide_box_, "m", Range::positive(),
+          "A second EPWP box below the blade, 'width, height': centred on the blade's "
+          "horizontal midpoint, from the tip down; its mean EPWP at each row's step is "
+          "timeseries.csv's column epwp_blade_wide (a measure with more water particles than "
+          "the blade-wide box: 10.8, 9.6 holds about 16 at dx = 2.4 m).  Empty (default): off, "
+          "no column");
   v.real("epwp_normal_length", epwp_normal_length_, "m", Range::positive(),
          "Length of the EPWP profile along the bevel's outward normal from its midpoint (the "
          "paper's elliptic zone, Figure 5); its peak is reports.dXm.epwp_normal_peak");
@@ -783,6 +800,9 @@ void CaissonScene::check_excavation() const {
     std::cerr << "warning: Caisson/report_depths " << beyond
               << " m lie below Caisson/final_depth = " << format_real(final_depth_)
               << " m: no report is written for them.\n";
+  if (!epwp_wide_box_.empty() && epwp_wide_box_.size() != 2)
+    throw InputError("Parameter 'Caisson/epwp_wide_box' = '" + format_reals(epwp_wide_box_) +
+                     "' must be empty or 'width, height' with width, height > 0 [m].");
   if (!excavation_pause_.empty() &&
       (excavation_pause_.size() != 2 || !(excavation_pause_[0] < excavation_pause_[1])))
     throw InputError("Parameter 'Caisson/excavation_pause' = '" + format_reals(excavation_pause_) +
@@ -1221,9 +1241,13 @@ std::vector<double> CaissonScene::epwp_along_bevel_normal() const {
 }
 
 double CaissonScene::epwp_under_blade(double* max_value) const {
+  const double x1 = tip_x(), y1 = tip_y();
+  return epwp_in_box(x1 - structure_.geometry.thickness, x1, y1 - epwp_box_height_, y1, max_value);
+}
+
+double CaissonScene::epwp_in_box(double x0, double x1, double y0, double y1,
+                                 double* max_value) const {
   const auto& w = *system_->water;
-  const double x1 = tip_x(), x0 = x1 - structure_.geometry.thickness;
-  const double y1 = tip_y(), y0 = y1 - epwp_box_height_;
   double sum = 0, mx = -std::numeric_limits<double>::infinity();
   std::size_t n = 0;
   for (std::size_t a = 0; a < w.size(); ++a)
