@@ -11,6 +11,7 @@
 #include <limits>
 
 #include "common/error.h"
+#include "sph/core/counting_sort.h"
 
 namespace caisson::sph {
 
@@ -64,11 +65,7 @@ void DragOperator<dim>::finish() {
   // directly (deterministic: each column's entries in increasing row order), then the diagonal
   // of B^T D B, each column's sum in that order.
   const std::size_t n = n_unknowns_;
-  col_start_.assign(n + 1, 0);
-  for (const int c : col_)
-    ++col_start_[static_cast<std::size_t>(c) + 1];
-  for (std::size_t c = 0; c < n; ++c)
-    col_start_[c + 1] += col_start_[c];
+  counting_sort_starts(col_, n, col_start_);
   transposed_weight_.resize(n_entries);
   transposed_row_.resize(n_entries);
   fill_.assign(col_start_.begin(), col_start_.end() - 1);
